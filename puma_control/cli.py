@@ -1,0 +1,80 @@
+"""The ``puma-control`` command.
+
+Sub-commands:
+    info    the PUMA 560 models: sizes, joints and limits, masses and COMs, frames, H(qn)
+    urdf    write the PUMA 560 URDF files generated from the parameter table
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+import numpy as np
+
+from puma_control.errors import PumaControlError
+
+
+def _format_model(model) -> str:
+    lines = [f"== {model.name}: nq = {model.nq}, end-effector frame {model.ee_frame!r}"]
+    lines.append("   joints and position limits [deg]:")
+    for name, low, high in zip(model.joint_names, model.lower_position_limit, model.upper_position_limit):
+        lines.append(f"     {name:8s} {np.degrees(low):8.1f} .. {np.degrees(high):7.1f}")
+    lines.append("   bodies (lumped links included): mass [kg], COM in the joint frame [m]:")
+    for name, mass, com in zip(model.joint_names, model.body_masses, model.body_coms):
+        lines.append(f"     {name:8s} {mass:7.3f}   [{com[0]:+.5f} {com[1]:+.5f} {com[2]:+.5f}]")
+    named = [name for name in model.frame_names if name in ("ee", "wrist_center")]
+    lines.append(f"   named frames: {', '.join(named)}; all frames: {len(model.frame_names)}")
+    qn = model.named_configurations["qn"]
+    position = model.frame_position(qn)
+    lines.append(f"   ee position at qn [m]: [{position[0]:+.5f} {position[1]:+.5f} {position[2]:+.5f}]")
+    lines.append("   mass matrix H(qn) [kg m^2]:")
+    with np.printoptions(precision=5, suppress=True, linewidth=120):
+        lines.extend("     " + row for row in str(model.mass_matrix(qn)).splitlines())
+    return "\n".join(lines)
+
+
+def _cmd_info(args: argparse.Namespace) -> int:
+    from puma_control import __version__
+    from puma_control.model import load_puma, urdf_directory
+
+    print(f"puma-control {__version__}; URDF files in {urdf_directory()}")
+    for variant in ("true", "planar"):
+        for wrist in ("locked", "free"):
+            print(_format_model(load_puma(variant, wrist)))
+    return 0
+
+
+def _cmd_urdf(args: argparse.Namespace) -> int:
+    from puma_control.model.puma_urdf import write_puma_urdfs
+
+    for path in write_puma_urdfs(args.out):
+        print(path)
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``puma-control`` command."""
+    parser = argparse.ArgumentParser(prog="puma-control", description="Model-based control of the PUMA 560 on Pinocchio.")
+    sub = parser.add_subparsers(dest="command", required=True)
+    info = sub.add_parser("info", help="print the PUMA 560 models (both variants, 3 and 6 DOF)")
+    info.set_defaults(handler=_cmd_info)
+    urdf = sub.add_parser("urdf", help="write the PUMA 560 URDF files generated from the parameter table")
+    urdf.add_argument("--out", default="urdf", help="output folder (default: ./urdf)")
+    urdf.set_defaults(handler=_cmd_urdf)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``puma-control`` command; returns the exit code."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.handler(args))
+    except PumaControlError as exc:
+        print(f"puma-control: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,84 @@
+"""The package's exception hierarchy.
+
+Every error that puma-control raises on purpose derives from :class:`PumaControlError`, so a
+caller can catch them all in one place. Where a built-in exception type fits as well
+(``ValueError`` for bad values, ``KeyError`` for unknown names, ``FileNotFoundError`` for a
+missing file), the package error also derives from it, so generic handlers keep working.
+Each message says what was wrong and what to do about it.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+
+class PumaControlError(Exception):
+    """Base class of every error raised by puma-control."""
+
+
+class InvalidInputError(PumaControlError, ValueError):
+    """An argument has the wrong shape, type or value (NaN, inf, out of range)."""
+
+
+class GainError(InvalidInputError):
+    """A controller gain has the wrong shape or violates the theory's requirement
+    (for example a matrix that must be symmetric positive definite)."""
+
+
+class ModelError(PumaControlError):
+    """A robot model could not be built or queried."""
+
+
+class URDFFileNotFoundError(ModelError, FileNotFoundError):
+    """The URDF file given does not exist."""
+
+
+class URDFError(ModelError, ValueError):
+    """The URDF file exists but is malformed or fails validation."""
+
+
+class UnknownNameError(ModelError, KeyError):
+    """A frame, joint, variant, configuration or scenario name is not known.
+
+    The message lists the names that are known.
+    """
+
+    def __str__(self) -> str:  # KeyError would print the message with quotes around it
+        return str(self.args[0]) if self.args else ""
+
+
+class UnsupportedOperationError(ModelError):
+    """The operation is not defined for this model (for example writing a reduced model as
+    URDF)."""
+
+
+class MissingDependencyError(PumaControlError, ImportError):
+    """An optional dependency is needed for this feature and is not installed."""
+
+
+class SimulationDivergedError(PumaControlError):
+    """A simulation produced NaN, inf or a state beyond physical bounds.
+
+    Attributes:
+        time: Simulation time at which the divergence was detected, in [s].
+        result: The result up to (and excluding) the diverged step, so nothing computed is
+            lost. ``None`` when the simulator could not build one.
+    """
+
+    def __init__(self, message: str, *, time: float, result: Any = None) -> None:
+        super().__init__(message)
+        self.time = time
+        self.result = result
+
+
+def unknown_name(kind: str, name: object, known: list[str] | tuple[str, ...]) -> UnknownNameError:
+    """Build an :class:`UnknownNameError` whose message lists the known names.
+
+    Args:
+        kind: What was looked up, for example ``"frame"`` or ``"variant"``.
+        name: The name that was not found.
+        known: The names that exist.
+    """
+    shown = ", ".join(repr(k) for k in known[:40])
+    more = f" (and {len(known) - 40} more)" if len(known) > 40 else ""
+    return UnknownNameError(f"unknown {kind} {name!r}; known {kind}s: {shown}{more}")

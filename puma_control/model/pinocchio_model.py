@@ -1,0 +1,351 @@
+"""``PinocchioModel``: the :class:`~puma_control.model.protocol.RobotModel` implementation on
+Pinocchio, built from any URDF file, optionally with joints locked.
+
+Each instance owns its ``pinocchio.Data``. Every method returns a fresh array that no later
+call changes (Pinocchio 3+ returns copies; the mass matrix is symmetrised into a new array).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from puma_control.errors import InvalidInputError, URDFError, unknown_name
+from puma_control.validation import as_matrix, as_positive_scalar, as_vector
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+def _inertia_from_parameters(parameters: np.ndarray) -> pin.Inertia:
+    """``pin.Inertia`` from 10 dynamic parameters, also for a massless body (PUMA link 1),
+    where Pinocchio's ``FromDynamicParameters`` would divide by the zero mass."""
+    if parameters[0] != 0.0:
+        return pin.Inertia.FromDynamicParameters(parameters)
+    if np.any(parameters[1:4] != 0.0):
+        raise InvalidInputError(f"a body with zero mass cannot have a first moment m*c = {parameters[1:4]}")
+    ixx, ixy, iyy, ixz, iyz, izz = parameters[4:]
+    rotational = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+    return pin.Inertia(0.0, np.zeros(3), rotational)
+
+
+class PinocchioModel:
+    """Rigid-body dynamics of a fixed-base arm, backed by Pinocchio.
+
+    Build it with :meth:`from_urdf` (any URDF) or :func:`puma_control.load_puma`. Task-space
+    methods take a frame name (default :attr:`ee_frame`) and use world axes. See
+    :mod:`puma_control.model.protocol` for the conventions.
+
+    Attributes:
+        name: Model name.
+        ee_frame: Default frame of task-space methods.
+        metadata: Where the model came from (URDF path, locked joints, variant, payload,
+            perturbation), as plain JSON-compatible values.
+        named_configurations: Named joint configurations, name -> q of shape (nq,).
+    """
+
+    def __init__(
+        self,
+        model: pin.Model,
+        *,
+        name: str | None = None,
+        ee_frame: str | None = None,
+        metadata: Mapping[str, Any] | None = None,
+        named_configurations: Mapping[str, np.ndarray] | None = None,
+    ) -> None:
+        if model.nq != model.nv:
+            raise InvalidInputError(
+                f"model {model.name!r} has nq={model.nq} != nv={model.nv}; only fixed-base arms with "
+                "revolute or prismatic joints are supported (lock or remove continuous and floating joints)"
+            )
+        self._model = model
+        self._data = model.createData()
+        self.name = name or model.name
+        self._frame_ids = {frame.name: i for i, frame in enumerate(model.frames)}
+        self.ee_frame = ee_frame if ee_frame is not None else ("ee" if "ee" in self._frame_ids else model.frames[-1].name)
+        self._frame_id(self.ee_frame)
+        self.metadata: dict[str, Any] = dict(metadata or {})
+        self.named_configurations: dict[str, np.ndarray] = {
+            key: as_vector(value, model.nq, f"named configuration {key!r}") for key, value in (named_configurations or {}).items()
+        }
+
+    # ----------------------------------------------------------------------------- building
+
+    @classmethod
+    def from_urdf(
+        cls,
+        path: str | Path,
+        *,
+        locked_joints: Mapping[str, float] | None = None,
+        ee_frame: str | None = None,
+        name: str | None = None,
+        validate: bool = True,
+        metadata: Mapping[str, Any] | None = None,
+    ) -> PinocchioModel:
+        """Load a fixed-base arm from a URDF file.
+
+        Args:
+            path: URDF file.
+            locked_joints: Joints to lock, name -> position in [rad] or [m]. The locked links'
+                mass stays on the body they are attached to (``pinocchio.buildReducedModel``).
+            ee_frame: Default task-space frame (default: ``"ee"`` if present, else the last
+                frame of the model).
+            name: Model name (default: the URDF robot name).
+            validate: Check the file with yourdfpy first (clear messages for bad files).
+            metadata: Extra entries for :attr:`metadata`.
+
+        Raises:
+            URDFFileNotFoundError: No such file.
+            URDFError: Malformed or invalid URDF.
+            UnknownNameError: A locked joint or ``ee_frame`` does not exist.
+        """
+        from puma_control.model.urdf_io import check_urdf_file
+
+        file = Path(path)
+        if validate:
+            check_urdf_file(file)
+        elif not file.is_file():
+            check_urdf_file(file)  # raises the file-not-found error
+        try:
+            model = pin.buildModelFromUrdf(str(file))
+        except (ValueError, RuntimeError) as exc:
+            raise URDFError(f"Pinocchio cannot build a model from {file}: {exc}") from exc
+        locked = {key: float(value) for key, value in (locked_joints or {}).items()}
+        if locked:
+            known = list(model.names)[1:]
+            reference = pin.neutral(model)
+            joint_ids = []
+            for joint_name, value in locked.items():
+                if not model.existJointName(joint_name):
+                    raise unknown_name("joint", joint_name, known)
+                joint_id = model.getJointId(joint_name)
+                reference[model.joints[joint_id].idx_q] = value
+                joint_ids.append(joint_id)
+            model = pin.buildReducedModel(model, joint_ids, reference)
+        info = {"urdf": str(file.resolve()), "locked_joints": locked, **(metadata or {})}
+        return cls(model, name=name, ee_frame=ee_frame, metadata=info)
+
+    def _derived(self, model: pin.Model, **extra_metadata: Any) -> PinocchioModel:
+        """A new model with this one's name, frames, configurations and metadata."""
+        return PinocchioModel(
+            model,
+            name=self.name,
+            ee_frame=self.ee_frame,
+            metadata={**self.metadata, **extra_metadata},
+            named_configurations=self.named_configurations,
+        )
+
+    # ----------------------------------------------------------------------------- sizes, names
+
+    @property
+    def pinocchio_model(self) -> pin.Model:
+        """The underlying ``pinocchio.Model`` (do not modify it; derive a new model instead)."""
+        return self._model
+
+    @property
+    def nq(self) -> int:
+        return self._model.nq
+
+    @property
+    def nv(self) -> int:
+        return self._model.nv
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        return tuple(self._model.names)[1:]
+
+    @property
+    def frame_names(self) -> tuple[str, ...]:
+        return tuple(self._frame_ids)
+
+    @property
+    def lower_position_limit(self) -> np.ndarray:
+        return np.array(self._model.lowerPositionLimit)
+
+    @property
+    def upper_position_limit(self) -> np.ndarray:
+        return np.array(self._model.upperPositionLimit)
+
+    @property
+    def velocity_limit(self) -> np.ndarray:
+        return np.array(self._model.velocityLimit)
+
+    @property
+    def effort_limit(self) -> np.ndarray:
+        return np.array(self._model.effortLimit)
+
+    @property
+    def gravity_vector(self) -> np.ndarray:
+        """Gravity acceleration in world axes, in [m/s^2], shape (3,)."""
+        return np.array(self._model.gravity.linear)
+
+    @property
+    def body_masses(self) -> np.ndarray:
+        """Mass of each moving body (joint order, lumped links included), in [kg]."""
+        return np.array([inertia.mass for inertia in self._model.inertias[1:]])
+
+    @property
+    def body_coms(self) -> np.ndarray:
+        """Centre of mass of each moving body in its joint frame, in [m], shape (nbodies, 3)."""
+        return np.array([inertia.lever for inertia in self._model.inertias[1:]])
+
+    def _frame_id(self, frame: str | None) -> int:
+        name = self.ee_frame if frame is None else frame
+        try:
+            return self._frame_ids[name]
+        except KeyError:
+            raise unknown_name("frame", name, list(self._frame_ids)) from None
+
+    def _q(self, q: object) -> np.ndarray:
+        return as_vector(q, self._model.nq, "q")
+
+    def _v(self, v: object, name: str = "v") -> np.ndarray:
+        return as_vector(v, self._model.nv, name)
+
+    # ----------------------------------------------------------------------------- dynamics
+
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        upper = pin.crba(self._model, self._data, self._q(q))
+        return np.triu(upper) + np.triu(upper, 1).T  # crba fills only the upper triangle
+
+    def coriolis_matrix(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return pin.computeCoriolisMatrix(self._model, self._data, self._q(q), self._v(v))
+
+    def gravity(self, q: np.ndarray) -> np.ndarray:
+        return pin.computeGeneralizedGravity(self._model, self._data, self._q(q))
+
+    def nonlinear_effects(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return pin.nonLinearEffects(self._model, self._data, self._q(q), self._v(v))
+
+    def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        return pin.rnea(self._model, self._data, self._q(q), self._v(v), self._v(a, "a"))
+
+    def forward_dynamics(
+        self,
+        q: np.ndarray,
+        v: np.ndarray,
+        tau: np.ndarray,
+        f_ext: np.ndarray | None = None,
+        frame: str | None = None,
+    ) -> np.ndarray:
+        q, v, tau = self._q(q), self._v(v), self._v(tau, "tau")
+        if f_ext is not None:
+            tau = tau + self.external_torque(q, f_ext, frame)
+        return pin.aba(self._model, self._data, q, v, tau)
+
+    def external_torque(self, q: np.ndarray, f_ext: np.ndarray, frame: str | None = None) -> np.ndarray:
+        """Joint torques ``J^T f_ext`` of a force (3,) or wrench (6,) that the environment
+        applies at ``frame``'s origin, in world axes, in [N m]."""
+        force = np.asarray(f_ext, dtype=np.float64)
+        if force.shape not in ((3,), (6,)):
+            raise InvalidInputError(f"f_ext must be a force (3,) or a wrench (6,) in world axes, got shape {force.shape}")
+        force = as_vector(force, force.shape[0], "f_ext")
+        jacobian = self.frame_jacobian(q, frame)
+        return jacobian[: force.shape[0]].T @ force
+
+    # ----------------------------------------------------------------------------- kinematics
+
+    def frame_pose(self, q: np.ndarray, frame: str | None = None) -> np.ndarray:
+        frame_id = self._frame_id(frame)
+        pin.forwardKinematics(self._model, self._data, self._q(q))
+        return pin.updateFramePlacement(self._model, self._data, frame_id).homogeneous
+
+    def frame_position(self, q: np.ndarray, frame: str | None = None) -> np.ndarray:
+        return self.frame_pose(q, frame)[:3, 3].copy()
+
+    def frame_velocity(self, q: np.ndarray, v: np.ndarray, frame: str | None = None) -> np.ndarray:
+        frame_id = self._frame_id(frame)
+        pin.forwardKinematics(self._model, self._data, self._q(q), self._v(v))
+        return pin.getFrameVelocity(self._model, self._data, frame_id, _LWA).vector
+
+    def frame_jacobian(self, q: np.ndarray, frame: str | None = None) -> np.ndarray:
+        frame_id = self._frame_id(frame)
+        return pin.computeFrameJacobian(self._model, self._data, self._q(q), frame_id, _LWA)
+
+    def frame_jacobian_dot_v(self, q: np.ndarray, v: np.ndarray, frame: str | None = None) -> np.ndarray:
+        frame_id = self._frame_id(frame)
+        q, v = self._q(q), self._v(v)
+        pin.forwardKinematics(self._model, self._data, q, v, np.zeros(self._model.nv))
+        return pin.getFrameClassicalAcceleration(self._model, self._data, frame_id, _LWA).vector
+
+    # ----------------------------------------------------------------------------- parameters
+
+    def regressor(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        return pin.computeJointTorqueRegressor(self._model, self._data, self._q(q), self._v(v), self._v(a, "a"))
+
+    def parameters(self) -> np.ndarray:
+        return np.concatenate([inertia.toDynamicParameters() for inertia in self._model.inertias[1:]])
+
+    def with_parameters(self, parameters: np.ndarray) -> PinocchioModel:
+        """A copy with other inertial parameters (same order as :meth:`parameters`).
+
+        The parameters are not checked for physical consistency, so that adaptive estimates
+        can be turned into models (the PUMA table itself breaks the triangle inequality of
+        link 3's inertia).
+        """
+        params = as_vector(parameters, 10 * (self._model.njoints - 1), "parameters")
+        model = pin.Model(self._model)
+        for body in range(1, model.njoints):
+            model.inertias[body] = _inertia_from_parameters(params[10 * (body - 1) : 10 * body])
+        return self._derived(model, parameters_changed=True)
+
+    def with_payload(
+        self,
+        mass: float,
+        com: np.ndarray = (0.0, 0.0, 0.0),  # type: ignore[assignment]
+        inertia: np.ndarray | None = None,
+        frame: str | None = None,
+    ) -> PinocchioModel:
+        """A copy with a rigid payload fixed to ``frame`` (default: the end-effector frame).
+
+        Args:
+            mass: Payload mass, in [kg], >= 0.
+            com: Payload centre of mass in ``frame``'s coordinates, in [m], shape (3,).
+            inertia: Payload inertia about its COM in ``frame``'s axes, in [kg m^2], shape
+                (3, 3); default zero (a point mass).
+            frame: Frame the payload is attached to.
+        """
+        mass = as_positive_scalar(mass, "payload mass", allow_zero=True)
+        com = as_vector(com, 3, "payload com")
+        inertia = np.zeros((3, 3)) if inertia is None else as_matrix(inertia, (3, 3), "payload inertia")
+        frame_id = self._frame_id(frame)
+        model = pin.Model(self._model)
+        placement = model.frames[frame_id].placement  # frame -> parent joint
+        parent = model.frames[frame_id].parentJoint
+        model.inertias[parent] = model.inertias[parent] + placement.act(pin.Inertia(mass, com, inertia))
+        payload = {"mass": mass, "com": com.tolist(), "inertia": inertia.tolist(), "frame": model.frames[frame_id].name}
+        return self._derived(model, payload=payload)
+
+    def perturbed(self, fraction: float, seed: int) -> PinocchioModel:
+        """A copy with each body's mass and rotational inertia (about its COM) scaled by
+        independent factors drawn uniformly in ``[1 - fraction, 1 + fraction]``; the COM
+        positions stay. The textbook robustness exercise.
+
+        Args:
+            fraction: Relative half-width p of the uniform distribution, in [0, 1).
+            seed: Seed of ``numpy.random.default_rng``.
+        """
+        fraction = as_positive_scalar(fraction, "fraction", allow_zero=True)
+        if fraction >= 1:
+            raise InvalidInputError(f"fraction must be < 1 so that masses stay positive, got {fraction}")
+        rng = np.random.default_rng(seed)
+        factors = rng.uniform(1 - fraction, 1 + fraction, size=(self._model.njoints - 1, 2))
+        model = pin.Model(self._model)
+        for body, (mass_factor, inertia_factor) in enumerate(factors, start=1):
+            old = model.inertias[body]
+            model.inertias[body] = pin.Inertia(old.mass * mass_factor, old.lever, old.inertia * inertia_factor)
+        perturbation = {"fraction": fraction, "seed": int(seed), "mass_factors": factors[:, 0].tolist(), "inertia_factors": factors[:, 1].tolist()}
+        return self._derived(model, perturbation=perturbation)
+
+    def write_urdf(self, path: str | Path) -> Path:
+        """Write this model (with its current inertial parameters) as a URDF file, using
+        yourdfpy. Only for models without locked joints."""
+        from puma_control.model.urdf_io import write_model_urdf
+
+        return write_model_urdf(self, path)
+
+    def __repr__(self) -> str:
+        return f"PinocchioModel(name={self.name!r}, nq={self.nq}, ee_frame={self.ee_frame!r})"
