@@ -3,6 +3,8 @@
 Sub-commands:
     info    the PUMA 560 models: sizes, joints and limits, masses and COMs, frames, H(qn)
     urdf    write the PUMA 560 URDF files generated from the parameter table
+    list    the registered scenarios (the source report's studies)
+    run     run scenarios, save their results and metrics (and figures with --plot)
 """
 
 from __future__ import annotations
@@ -54,6 +56,39 @@ def _cmd_urdf(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_list(args: argparse.Namespace) -> int:
+    from puma_control.scenarios import scenarios
+
+    registered = scenarios()
+    width = max(len(name) for name in registered)
+    for name, entry in registered.items():
+        print(f"{name:{width}s}  {entry.summary}")
+    return 0
+
+
+def _format_metric(value: float) -> str:
+    return f"{value:.6g}" if isinstance(value, float) else str(value)
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from puma_control.scenarios import get_scenario
+
+    selected = [get_scenario(name) for name in args.names]  # fail early on a typo
+    for entry in selected:
+        run = entry.run(quick=args.quick)
+        out = Path(args.out) / entry.name
+        written = run.save(out, figures=args.plot)
+        print(f"== {entry.name}: {entry.summary}")
+        print(f"   wall time {run.wall_time:.2f} s; wrote {len(written)} files to {out}")
+        for key, value in run.metrics.items():
+            print(f"   {key:40s} {_format_metric(value)}")
+        for note in run.notes:
+            print(f"   - {note}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``puma-control`` command."""
     parser = argparse.ArgumentParser(prog="puma-control", description="Model-based control of the PUMA 560 on Pinocchio.")
@@ -63,6 +98,14 @@ def build_parser() -> argparse.ArgumentParser:
     urdf = sub.add_parser("urdf", help="write the PUMA 560 URDF files generated from the parameter table")
     urdf.add_argument("--out", default="urdf", help="output folder (default: ./urdf)")
     urdf.set_defaults(handler=_cmd_urdf)
+    listing = sub.add_parser("list", help="list the scenarios")
+    listing.set_defaults(handler=_cmd_list)
+    run = sub.add_parser("run", help="run scenarios and save results, metrics (and figures with --plot)")
+    run.add_argument("names", nargs="+", metavar="NAME", help="scenario names (see `puma-control list`)")
+    run.add_argument("--out", default="results", help="output folder; each scenario writes into OUT/NAME (default: ./results)")
+    run.add_argument("--plot", action="store_true", help="also write the scenario's figures as PNG")
+    run.add_argument("--quick", action="store_true", help="shortened runs (for tests and a first look)")
+    run.set_defaults(handler=_cmd_run)
     return parser
 
 

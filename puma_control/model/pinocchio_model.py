@@ -319,6 +319,22 @@ class PinocchioModel:
         payload = {"mass": mass, "com": com.tolist(), "inertia": inertia.tolist(), "frame": model.frames[frame_id].name}
         return self._derived(model, payload=payload)
 
+    def with_armature(self, armature: np.ndarray) -> PinocchioModel:
+        """A copy with reflected rotor inertia on each joint (``G^2 Jm`` of a drive train).
+
+        Pinocchio adds it to the diagonal of H in CRBA, RNEA and ABA. It is not an inertial
+        parameter of a body, so :meth:`regressor` does not contain it.
+
+        Args:
+            armature: Per-joint armature, in [kg m^2], shape (nv,), >= 0.
+        """
+        values = as_vector(armature, self.nv, "armature")
+        if (values < 0).any():
+            raise InvalidInputError(f"armature must be >= 0, got {values}")
+        model = pin.Model(self._model)
+        model.armature = values
+        return self._derived(model, armature=values.tolist())
+
     def perturbed(self, fraction: float, seed: int) -> PinocchioModel:
         """A copy with each body's mass and rotational inertia (about its COM) scaled by
         independent factors drawn uniformly in ``[1 - fraction, 1 + fraction]``; the COM

@@ -1,0 +1,95 @@
+"""Matplotlib figures of simulation results.
+
+Figures are built with the object-oriented API (``matplotlib.figure.Figure``), so no GUI
+backend or global pyplot state is involved: ``fig.savefig("x.png")`` works anywhere, and a
+notebook displays the returned figure.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from puma_control.simulation.result import SimulationResult
+
+DESIRED_STYLE = {"color": "tab:green", "linestyle": "--", "linewidth": 1.6}
+"""Desired signals are green dashed throughout, as in the source report."""
+
+
+def _rows(count: int, height: float = 2.2, width: float = 8.0, sharex: bool = True):
+    figure = Figure(figsize=(width, height * count + 0.6), layout="constrained")
+    axes = figure.subplots(count, 1, sharex=sharex, squeeze=False)[:, 0]
+    return figure, axes
+
+
+def joint_tracking_figure(result: SimulationResult, title: str, *, desired_key: str = "q_desired") -> Figure:
+    """Measured and desired joint positions, one panel per joint, in [deg]."""
+    q_desired = result.telemetry[desired_key]
+    figure, axes = _rows(result.q.shape[1])
+    for j, axis in enumerate(axes):
+        axis.plot(result.t, np.degrees(result.q[:, j]), color="tab:red", label="measured")
+        axis.plot(result.t, np.degrees(q_desired[:, j]), label="desired", **DESIRED_STYLE)
+        axis.set_ylabel(f"q{j + 1} [deg]")
+        axis.grid(alpha=0.3)
+    axes[0].legend(loc="best")
+    axes[-1].set_xlabel("time [s]")
+    figure.suptitle(title)
+    return figure
+
+
+def joint_error_figure(results: Mapping[str, SimulationResult], title: str, *, error_key: str = "q_error") -> Figure:
+    """Joint tracking errors ``q - q_d`` of several runs, one panel per joint, in [mrad]."""
+    first = next(iter(results.values()))
+    figure, axes = _rows(first.q.shape[1])
+    for label, result in results.items():
+        for j, axis in enumerate(axes):
+            axis.plot(result.t, 1e3 * result.telemetry[error_key][:, j], label=label)
+    for j, axis in enumerate(axes):
+        axis.set_ylabel(f"e{j + 1} [mrad]")
+        axis.grid(alpha=0.3)
+    axes[0].legend(loc="best")
+    axes[-1].set_xlabel("time [s]")
+    figure.suptitle(title)
+    return figure
+
+
+def cartesian_path_figure(desired: np.ndarray, actual: Mapping[str, np.ndarray], title: str) -> Figure:
+    """Desired (green) and actual end-effector paths in 3-D, world axes, in [m]."""
+    figure = Figure(figsize=(7.0, 6.0), layout="constrained")
+    axis = figure.add_subplot(projection="3d")
+    axis.plot(*desired.T, label="desired", **DESIRED_STYLE)
+    colours = ["tab:red", "gold", "tab:blue", "tab:purple"]
+    for (label, path), colour in zip(actual.items(), colours):
+        axis.plot(*path.T, color=colour, label=label)
+    axis.set_xlabel("x [m]")
+    axis.set_ylabel("y [m]")
+    axis.set_zlabel("z [m]")
+    axis.legend(loc="best")
+    figure.suptitle(title)
+    return figure
+
+
+def time_series_figure(
+    t: np.ndarray,
+    panels: Sequence[tuple[str, Mapping[str, np.ndarray]]],
+    title: str,
+    *,
+    desired: Sequence[np.ndarray | None] | None = None,
+) -> Figure:
+    """Generic stacked panels: each ``(ylabel, {label: signal})`` against time ``t`` [s];
+    an optional desired signal per panel is drawn green dashed."""
+    figure, axes = _rows(len(panels))
+    for index, (axis, (ylabel, signals)) in enumerate(zip(axes, panels)):
+        for label, signal in signals.items():
+            axis.plot(t, signal, label=label)
+        if desired is not None and desired[index] is not None:
+            axis.plot(t, desired[index], label="desired", **DESIRED_STYLE)
+        axis.set_ylabel(ylabel)
+        axis.grid(alpha=0.3)
+        if len(signals) > 1 or desired is not None:
+            axis.legend(loc="best")
+    axes[-1].set_xlabel("time [s]")
+    figure.suptitle(title)
+    return figure

@@ -1,0 +1,99 @@
+"""The controller contract: a discrete-time object that maps measurements to joint torques.
+
+The simulator calls :meth:`Controller.reset` once, then :meth:`Controller.update` at the
+control rate (every ``control_period``) and holds the returned torque until the next call
+(zero-order hold), as on a real robot. Internal states (adaptive estimates, filters, contact
+switches) advance by one control period inside ``update``. A controller owns its reference
+trajectory and its own :class:`~puma_control.model.protocol.RobotModel`, which may differ
+from the plant's.
+
+Writing one takes a few lines::
+
+    class JointPD:
+        def __init__(self, q_goal, kp=50.0, kd=10.0):
+            self.q_goal, self.kp, self.kd = q_goal, kp, kd
+
+        def reset(self, t0, measurement):
+            pass
+
+        def update(self, t, measurement):
+            return self.kp * (self.q_goal - measurement.q) - self.kd * measurement.v
+
+An optional ``telemetry()`` returns a dict of arrays (same keys and shapes every call) that
+the simulator records after each ``update``; an optional ``describe()`` returns the settings
+(gains, model name) as plain values for the result's metadata.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from puma_control.errors import GainError
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """What the controller sees at one control instant.
+
+    Attributes:
+        t: Time, in [s].
+        q: Measured joint positions, in [rad], shape (nq,).
+        v: Measured joint velocities, in [rad/s], shape (nv,).
+        contact_force: Force the tool applies to the environment (the force sensor's
+            reading, ``-f_ext`` of the contacts), world axes, in [N], shape (3,); ``None``
+            if the setup has no force sensor.
+    """
+
+    t: float
+    q: np.ndarray
+    v: np.ndarray
+    contact_force: np.ndarray | None = None
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """A discrete-time joint-torque controller."""
+
+    def reset(self, t0: float, measurement: Measurement) -> None:
+        """Start (or restart) at time ``t0`` [s] from ``measurement``."""
+        ...
+
+    def update(self, t: float, measurement: Measurement) -> np.ndarray:
+        """Joint torques to apply until the next call, in [N m], shape (nv,)."""
+        ...
+
+
+def gain_matrix(value: object, size: int, name: str, *, positive_definite: bool = True, allow_zero: bool = False) -> np.ndarray:
+    """A gain as a (size, size) matrix: scalars and vectors broadcast to diagonal matrices.
+
+    Args:
+        value: Scalar, vector of shape (size,), or matrix of shape (size, size).
+        size: Dimension.
+        name: Gain name for error messages.
+        positive_definite: Require a symmetric positive-definite matrix (semi-definite with
+            ``allow_zero``), as the stability proofs do.
+        allow_zero: Accept zero (and positive semi-definite) gains.
+
+    Raises:
+        GainError: Wrong shape, not finite, not symmetric, or not (semi-)definite.
+    """
+    array = np.asarray(value, dtype=np.float64)
+    if array.ndim == 0:
+        array = np.full(size, float(array))
+    if array.shape == (size,):
+        array = np.diag(array)
+    if array.shape != (size, size):
+        raise GainError(f"{name} must be a scalar, a vector of {size} or a {size}x{size} matrix, got shape {np.shape(value)}")
+    if not np.isfinite(array).all():
+        raise GainError(f"{name} contains NaN or inf")
+    if positive_definite:
+        if not np.allclose(array, array.T, rtol=1e-12, atol=1e-12):
+            raise GainError(f"{name} must be symmetric, got\n{array}")
+        smallest = float(np.linalg.eigvalsh(array).min())
+        if smallest < 0 or (smallest == 0 and not allow_zero):
+            need = "positive semi-definite" if allow_zero else "positive definite"
+            raise GainError(f"{name} must be {need} (smallest eigenvalue {smallest:g}); use positive gains")
+    return array

@@ -1,0 +1,130 @@
+"""Imperfections of the simulated plant, all off by default: joint friction, torque limits,
+measurement noise. Reflected rotor inertia (armature) belongs to the model itself:
+``plant.with_armature(puma_armature(nv))``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from puma_control.errors import InvalidInputError
+from puma_control.model.puma560_parameters import DRIVE_TRAIN
+from puma_control.validation import as_positive_scalar, as_vector
+
+
+@dataclass(frozen=True)
+class JointFriction:
+    """Viscous and Coulomb friction at the joints, seen from the link side.
+
+    ``tau_friction = -viscous v - coulomb_positive max(s, 0) + coulomb_negative min(s, 0)``
+    with ``s = tanh(v / smoothing)``: it opposes the motion, with the Coulomb level of the
+    direction of motion (``coulomb_negative`` is a negative number). The tanh smooths the sign
+    at v = 0 so that fixed-step integration stays well posed; ``smoothing`` is small against
+    the speeds of interest.
+
+    Attributes:
+        viscous: Viscous coefficients, in [N m s/rad], shape (nv,).
+        coulomb_positive: Coulomb torque for positive velocity, in [N m] (>= 0), shape (nv,).
+        coulomb_negative: Coulomb torque for negative velocity, in [N m] (<= 0), shape (nv,).
+        smoothing: Velocity scale of the tanh, in [rad/s].
+    """
+
+    viscous: np.ndarray
+    coulomb_positive: np.ndarray
+    coulomb_negative: np.ndarray
+    smoothing: float = 1e-3
+
+    def torque(self, v: np.ndarray) -> np.ndarray:
+        """Friction torque acting on the joints at velocity ``v``, in [N m], shape (nv,)."""
+        s = np.tanh(v / self.smoothing)
+        return -self.viscous * v - self.coulomb_positive * np.maximum(s, 0.0) + self.coulomb_negative * np.minimum(s, 0.0)
+
+    def as_dict(self) -> dict[str, object]:
+        return {
+            "viscous": self.viscous.tolist(),
+            "coulomb_positive": self.coulomb_positive.tolist(),
+            "coulomb_negative": self.coulomb_negative.tolist(),
+            "smoothing": self.smoothing,
+        }
+
+
+def puma_friction(nv: int = 3, smoothing: float = 1e-3) -> JointFriction:
+    """Link-side friction of the PUMA 560's first ``nv`` joints from the drive-train table:
+    viscous ``G^2 B``, Coulomb ``|G| Tc``."""
+    rows = DRIVE_TRAIN[:nv]
+    return JointFriction(
+        viscous=np.array([r.link_viscous for r in rows]),
+        coulomb_positive=np.array([r.link_coulomb[0] for r in rows]),
+        coulomb_negative=np.array([r.link_coulomb[1] for r in rows]),
+        smoothing=as_positive_scalar(smoothing, "smoothing"),
+    )
+
+
+def puma_armature(nv: int = 3) -> np.ndarray:
+    """Reflected rotor inertia ``G^2 Jm`` of the PUMA 560's first ``nv`` joints, in [kg m^2]."""
+    return np.array([row.armature for row in DRIVE_TRAIN[:nv]])
+
+
+@dataclass(frozen=True)
+class MeasurementNoise:
+    """Zero-mean Gaussian noise added to what the controller measures (seeded).
+
+    Attributes:
+        q_std: Standard deviation on joint positions, in [rad] (scalar or (nq,)).
+        v_std: Standard deviation on joint velocities, in [rad/s].
+        force_std: Standard deviation on each contact-force component, in [N].
+        seed: Seed of ``numpy.random.default_rng``.
+    """
+
+    q_std: float | np.ndarray = 0.0
+    v_std: float | np.ndarray = 0.0
+    force_std: float = 0.0
+    seed: int = 0
+
+    def as_dict(self) -> dict[str, object]:
+        return {
+            "q_std": np.asarray(self.q_std).tolist(),
+            "v_std": np.asarray(self.v_std).tolist(),
+            "force_std": self.force_std,
+            "seed": self.seed,
+        }
+
+
+@dataclass(frozen=True)
+class PlantEffects:
+    """The plant's departures from the ideal rigid body, all off by default.
+
+    Attributes:
+        friction: Joint friction, or None.
+        torque_limit: Symmetric joint torque limits, in [N m], shape (nv,), or None; the
+            applied torque is clipped to them.
+        noise: Measurement noise, or None.
+        control_delay: Whole control periods between a measurement and the torque computed
+            from it taking effect (0: none).
+    """
+
+    friction: JointFriction | None = None
+    torque_limit: np.ndarray | None = None
+    noise: MeasurementNoise | None = None
+    control_delay: int = 0
+
+    def checked(self, nv: int) -> PlantEffects:
+        """Validate sizes against a plant with ``nv`` joints; returns self."""
+        if self.friction is not None:
+            for name in ("viscous", "coulomb_positive", "coulomb_negative"):
+                as_vector(getattr(self.friction, name), nv, f"friction.{name}")
+        if self.torque_limit is not None:
+            as_vector(self.torque_limit, nv, "torque_limit")
+        if int(self.control_delay) != self.control_delay or self.control_delay < 0:
+            raise InvalidInputError(f"control_delay must be a whole number of control periods >= 0, got {self.control_delay}")
+        return self
+
+    def as_dict(self) -> dict[str, object]:
+        return {
+            "friction": None if self.friction is None else self.friction.as_dict(),
+            "torque_limit": None if self.torque_limit is None else np.asarray(self.torque_limit).tolist(),
+            "noise": None if self.noise is None else self.noise.as_dict(),
+            "control_delay": int(self.control_delay),
+        }
