@@ -174,3 +174,11 @@ def test_energy_balance_of_free_motion(model):
     # RK4 drift over 0.2 s at 1 ms and the 40-node quadrature are both below 1e-8 J; a wrong
     # Coriolis or gravity term breaks the balance by far more than 1e-6 J.
     assert abs(energy(state) - e0) < 1e-6
+
+
+def test_unchecked_twin_gives_the_same_numbers(model):
+    fast = model.unchecked()
+    assert fast.unchecked() is fast and not fast.check_inputs and model.check_inputs
+    for q, v, a in _states(model)[:3]:
+        np.testing.assert_array_equal(fast.inverse_dynamics(q, v, a), model.inverse_dynamics(q, v, a))
+        np.testing.assert_array_equal(fast.frame_jacobian(q), model.frame_jacobian(q))

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from puma_control.controllers.base import Measurement, gain_matrix
+from puma_control.model.pinocchio_model import unchecked
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory
 
@@ -29,6 +30,7 @@ class ComputedTorque:
 
     def __init__(self, model: RobotModel, reference: Trajectory, kp: object = 100.0, kd: object = 20.0) -> None:
         self.model = model
+        self._model = unchecked(model)  # measurements come checked; skip per-call checks
         self.reference = reference
         self.kp = gain_matrix(kp, model.nv, "kp")
         self.kd = gain_matrix(kd, model.nv, "kd")
@@ -45,7 +47,7 @@ class ComputedTorque:
         u = desired.acceleration - self.kd @ (v - desired.velocity) - self.kp @ error
         self._error, self._desired = error, desired.position
         # H u + C v + g in one RNEA call.
-        return self.model.inverse_dynamics(q, v, u)
+        return self._model.inverse_dynamics(q, v, u)
 
     def telemetry(self) -> dict[str, np.ndarray]:
         """Desired joint positions ``q_desired`` and the error ``q - q_d`` (``q_error``), [rad]."""

@@ -20,6 +20,17 @@ from puma_control.validation import as_matrix, as_positive_scalar, as_vector
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
+def _trusted(value: np.ndarray, name: str = "") -> np.ndarray:
+    return value
+
+
+def unchecked(model):  # -> RobotModel
+    """``model.unchecked()`` where the model offers it (see :meth:`PinocchioModel.unchecked`),
+    else the model itself."""
+    make = getattr(model, "unchecked", None)
+    return make() if make is not None else model
+
+
 def _inertia_from_parameters(parameters: np.ndarray) -> pin.Inertia:
     """``pin.Inertia`` from 10 dynamic parameters, also for a massless body (PUMA link 1),
     where Pinocchio's ``FromDynamicParameters`` would divide by the zero mass."""
@@ -55,6 +66,7 @@ class PinocchioModel:
         ee_frame: str | None = None,
         metadata: Mapping[str, Any] | None = None,
         named_configurations: Mapping[str, np.ndarray] | None = None,
+        check_inputs: bool = True,
     ) -> None:
         if model.nq != model.nv:
             raise InvalidInputError(
@@ -71,6 +83,24 @@ class PinocchioModel:
         self.named_configurations: dict[str, np.ndarray] = {
             key: as_vector(value, model.nq, f"named configuration {key!r}") for key, value in (named_configurations or {}).items()
         }
+        self.check_inputs = check_inputs
+        if not check_inputs:  # trusted callers (the simulator's inner loop) skip the checks
+            self._q = self._v = _trusted  # type: ignore[method-assign]
+
+    def unchecked(self) -> PinocchioModel:
+        """A twin that skips the shape and finiteness checks of its arguments.
+
+        For inner loops whose inputs are known to be good (the simulator's integration steps,
+        a controller's update fed by the simulator): the checks cost about as much as an
+        RNEA call. It shares the ``pinocchio.Model`` and has its own ``Data``.
+        """
+        if not self.check_inputs:
+            return self
+        twin = PinocchioModel(
+            self._model, name=self.name, ee_frame=self.ee_frame, metadata=self.metadata, check_inputs=False
+        )
+        twin.named_configurations = self.named_configurations
+        return twin
 
     # ----------------------------------------------------------------------------- building
 

@@ -18,6 +18,7 @@ import numpy as np
 from puma_control.controllers.base import Controller, Measurement
 from puma_control.environment.base import EndEffectorState, Environment, EnvironmentElement
 from puma_control.errors import InvalidInputError, SimulationDivergedError
+from puma_control.model.pinocchio_model import unchecked
 from puma_control.model.protocol import RobotModel
 from puma_control.simulation.integrators import INTEGRATORS
 from puma_control.simulation.plant_effects import PlantEffects
@@ -60,6 +61,7 @@ class Simulator:
         if integrator not in INTEGRATORS:
             raise InvalidInputError(f"integrator must be one of {sorted(INTEGRATORS)}, got {integrator!r}")
         self.plant = plant
+        self._plant = unchecked(plant)  # the loop feeds it only arrays it made and checked
         self.controller = controller
         self.dt = as_positive_scalar(dt, "dt")
         period = self.dt if control_period is None else as_positive_scalar(control_period, "control_period")
@@ -81,8 +83,8 @@ class Simulator:
     # --------------------------------------------------------------------------- dynamics
 
     def _end_effector(self, q: np.ndarray, v: np.ndarray) -> tuple[EndEffectorState, np.ndarray]:
-        pose = self.plant.frame_pose(q)
-        jacobian = self.plant.frame_jacobian(q)
+        pose = self._plant.frame_pose(q)
+        jacobian = self._plant.frame_jacobian(q)
         twist = jacobian @ v
         return EndEffectorState(pose[:3, 3], twist[:3], pose[:3, :3], twist[3:]), jacobian
 
@@ -96,9 +98,9 @@ class Simulator:
         if self.environment:
             ee, jacobian = self._end_effector(q, v)
             wrench, _, environment_rate = self.environment.evaluate(t, ee, y[2 * n :])
-            accel = self.plant.forward_dynamics(q, v, tau + jacobian.T @ wrench)
+            accel = self._plant.forward_dynamics(q, v, tau + jacobian.T @ wrench)
             return np.concatenate((v, accel, environment_rate))
-        return np.concatenate((v, self.plant.forward_dynamics(q, v, tau)))
+        return np.concatenate((v, self._plant.forward_dynamics(q, v, tau)))
 
     # --------------------------------------------------------------------------- running
 
