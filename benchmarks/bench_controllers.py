@@ -1,0 +1,91 @@
+"""Time controller steps and simulation throughput, through the public API only.
+
+Absolute times on shared machines are noisy, so every figure is also reported as a ratio to
+one Pinocchio RNEA call on the same model, measured in the same run.
+
+    python benchmarks/bench_controllers.py            # all controllers, table on stdout
+    python benchmarks/bench_controllers.py --json out.json
+
+Each timing takes ``--repeats`` batches of ``--calls`` calls after a warm-up and reports the
+median and the 90th percentile of the per-call time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import time
+from collections.abc import Callable
+
+import numpy as np
+import pinocchio as pin
+
+from puma_control import load_puma
+from puma_control.controllers import ComputedTorque, Measurement
+from puma_control.scenarios.common import report_joint_trajectory
+from puma_control.simulation import Simulator
+
+
+def per_call_times(function: Callable[[], object], calls: int, repeats: int) -> np.ndarray:
+    """Per-call wall time of ``function`` in [s], one value per batch of ``calls`` calls."""
+    for _ in range(max(10, calls // 10)):  # warm-up
+        function()
+    batches = []
+    for _ in range(repeats):
+        started = time.perf_counter()
+        for _ in range(calls):
+            function()
+        batches.append((time.perf_counter() - started) / calls)
+    return np.array(batches)
+
+
+def controller_factories(model, reference):
+    """Controllers to time, name -> zero-argument constructor."""
+    return {"computed_torque": lambda: ComputedTorque(model, reference, kp=100.0, kd=20.0)}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--calls", type=int, default=2000)
+    parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--json", help="also write the figures to this JSON file")
+    args = parser.parse_args()
+
+    model = load_puma("planar")
+    reference = report_joint_trajectory()
+    rng = np.random.default_rng(0)
+    q, v, a = rng.uniform(-1, 1, (3, model.nv))
+    q = q + reference.evaluate(0.0).position
+    pin_model, pin_data = model.pinocchio_model, model.pinocchio_model.createData()
+    rnea = per_call_times(lambda: pin.rnea(pin_model, pin_data, q, v, a), args.calls, args.repeats)
+    rnea_median = float(np.median(rnea))
+    rows = {"pinocchio_rnea": rnea}
+
+    measurement = Measurement(t=1.0, q=q, v=v)
+    for name, make in controller_factories(model, reference).items():
+        controller = make()
+        controller.reset(0.0, measurement)
+        clock = itertools.cycle(np.arange(0.0, reference.t_end, 1e-3))  # times along the trajectory
+        rows[f"{name}.update"] = per_call_times(lambda: controller.update(next(clock), measurement), args.calls, args.repeats)
+
+    # Whole closed loop: 1 ms RK4 steps (4 ABA calls each) with computed torque at 1 kHz.
+    plant = load_puma("true")
+    simulate = lambda: Simulator(plant, ComputedTorque(model, reference)).run(1.0, q0=reference.evaluate(0.0).position)  # noqa: E731
+    step_times = per_call_times(simulate, 1, max(3, args.repeats // 2)) / 1000.0
+    rows["simulator.step (rk4 + computed_torque)"] = step_times
+
+    print(f"{'what':45s} {'median [us]':>12s} {'p90 [us]':>10s} {'x RNEA':>8s}")
+    report = {}
+    for name, times in rows.items():
+        median, p90 = float(np.median(times)), float(np.percentile(times, 90))
+        report[name] = {"median_s": median, "p90_s": p90, "ratio_to_rnea": median / rnea_median}
+        print(f"{name:45s} {median * 1e6:12.2f} {p90 * 1e6:10.2f} {median / rnea_median:8.1f}")
+    print(f"simulated seconds per wall second: {1e-3 / float(np.median(step_times)):.1f}")
+    if args.json:
+        with open(args.json, "w") as handle:
+            json.dump(report, handle, indent=2)
+
+
+if __name__ == "__main__":
+    main()
