@@ -1,0 +1,262 @@
+"""Penalty contact with a plane, and the fixed wall built on it.
+
+Geometry and sign convention, shared by every wall:
+
+- a plane through a point :math:`p_w` with unit normal :math:`n` that points *out of* the
+  wall, toward the free side where the robot is;
+- the penetration depth of the end-effector origin :math:`p` is
+  :math:`\\delta = (p_w - p) \\cdot n`, positive when the end-effector is inside the wall;
+- its rate is :math:`\\dot\\delta = -(\\dot p - \\dot p_w) \\cdot n`, where the plane may move
+  along its normal (a wall body) at speed :math:`\\dot s = \\dot p_w \\cdot n`;
+- the force the wall applies to the end-effector is, in world axes,
+
+  .. math::  f_{ext} = n \\, \\max(0, k \\delta + c \\dot\\delta) \\quad (\\delta > 0),
+             \\qquad f_{ext} = 0 \\quad (\\delta \\le 0).
+
+The contact is unilateral: it pushes along :math:`+n`, never pulls. The ``max(0, ...)`` also
+keeps the damper from pulling when the end-effector leaves the wall faster than
+:math:`k \\delta / c`. A force sensor at the tool reads :math:`f_{contact} = -f_{ext}`, whose
+component along :math:`-n` is the normal force magnitude logged as ``force``. The contact acts
+at the end-effector origin, so it applies no torque.
+
+Default gains: a contact stiffness ``DEFAULT_CONTACT_STIFFNESS = 1e4`` [N/m] (1 mm of
+penetration per 10 N, stiff enough to read as a wall next to the report's task-space gains of
+100-1000 [N/m], soft enough for 1 ms steps) and a damping that makes the contact critically
+damped for the mass that bounces on it, :func:`critical_damping`. For the fixed wall that mass
+is the end-effector's apparent mass, ``REFERENCE_EE_MASS = 13.42`` [kg] (the report's
+:math:`H_p^{1,1}` of the PUMA 560 at the impedance study's start): ``c = 2 sqrt(k m) ~ 733``
+[N s/m]. The contact mode then has :math:`\\omega = \\sqrt{k/m} \\approx 27` [rad/s],
+:math:`\\omega\\,dt \\approx 0.03` at ``dt = 1 ms``: RK4 resolves it with a wide margin (its
+stability limit is :math:`|\\lambda| dt \\lesssim 2.8`). A lighter end-effector, or a stiffer
+contact, raises :math:`\\omega` and :math:`c/m`; keep both times ``dt`` well below 2.8.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from puma_control.environment.base import EndEffectorState
+from puma_control.errors import InvalidInputError
+from puma_control.validation import as_positive_scalar, as_vector
+
+__all__ = [
+    "DEFAULT_CONTACT_STIFFNESS",
+    "REFERENCE_EE_MASS",
+    "ContactState",
+    "PenaltyContact",
+    "PenaltyWall",
+    "critical_damping",
+    "penalty_force",
+]
+
+#: Default contact stiffness of every wall, in [N/m].
+DEFAULT_CONTACT_STIFFNESS = 1.0e4
+#: Apparent mass of the PUMA 560's end-effector along the impedance study's x-axis at its
+#: start configuration (the report's :math:`H_p^{1,1}`), in [kg]; used for default dampings.
+REFERENCE_EE_MASS = 13.42
+
+
+def critical_damping(stiffness: float, mass: float) -> float:
+    """Damping that makes a mass on a spring critically damped, :math:`c = 2 \\sqrt{k m}`.
+
+    Args:
+        stiffness: Spring stiffness :math:`k`, in [N/m].
+        mass: The moving mass :math:`m`, in [kg].
+
+    Returns:
+        The damping :math:`c`, in [N s/m].
+    """
+    k = as_positive_scalar(stiffness, "stiffness", allow_zero=True)
+    m = as_positive_scalar(mass, "mass")
+    return 2.0 * math.sqrt(k * m)
+
+
+def penalty_force(depth: float, depth_rate: float, stiffness: float, damping: float) -> float:
+    """Magnitude of the unilateral penalty force, :math:`\\max(0, k \\delta + c \\dot\\delta)`
+    if :math:`\\delta > 0`, else 0.
+
+    Args:
+        depth: Penetration depth :math:`\\delta`, in [m] (positive inside the wall).
+        depth_rate: Its rate :math:`\\dot\\delta`, in [m/s] (positive going deeper).
+        stiffness: Contact stiffness :math:`k`, in [N/m].
+        damping: Contact damping :math:`c`, in [N s/m].
+
+    Returns:
+        The normal force in [N], never negative; it pushes the end-effector along :math:`+n`.
+    """
+    if depth <= 0.0:
+        return 0.0
+    return max(0.0, stiffness * depth + damping * depth_rate)
+
+
+class ContactState(NamedTuple):
+    """The contact between the end-effector and a plane at one instant."""
+
+    depth: float
+    """Penetration depth :math:`\\delta`, in [m]: positive inside the wall, negative on the
+    free side (the distance to the plane)."""
+    depth_rate: float
+    """:math:`\\dot\\delta`, in [m/s], positive when going deeper."""
+    force: float
+    """Normal force magnitude :math:`\\ge 0` that the wall applies along :math:`+n`, in [N]."""
+    in_contact: bool
+    """``depth > 0``. Inside the wall the force can still be zero when leaving it fast."""
+
+
+class PenaltyContact:
+    """A plane with a unilateral spring-damper contact law (the helper every wall uses).
+
+    The plane passes through ``point + offset * normal``: ``offset`` :math:`s` (in [m]) and
+    its rate are how a wall body moves it along its normal.
+
+    Args:
+        point: A point :math:`p_w` of the plane at ``offset = 0``, world axes, in [m], (3,).
+        normal: Normal :math:`n` pointing out of the wall toward the robot, world axes, (3,);
+            any non-zero length, normalised here.
+        stiffness: Contact stiffness :math:`k > 0`, in [N/m].
+        damping: Contact damping :math:`c \\ge 0`, in [N s/m].
+
+    Raises:
+        InvalidInputError: Wrong shapes, non-finite values, a zero normal, ``stiffness <= 0``
+            or ``damping < 0``.
+    """
+
+    def __init__(self, point: object, normal: object, stiffness: float, damping: float) -> None:
+        self.point = as_vector(point, 3, "point").copy()
+        self.normal = unit_normal(normal)
+        self.stiffness = as_positive_scalar(stiffness, "stiffness")
+        self.damping = as_positive_scalar(damping, "damping", allow_zero=True)
+        self.point.flags.writeable = False
+        self._height = float(self.point @ self.normal)  # p_w . n
+
+    def evaluate(self, ee: EndEffectorState, offset: float = 0.0, offset_rate: float = 0.0) -> ContactState:
+        """Depth, depth rate and normal force for the end-effector against the plane.
+
+        Args:
+            ee: End-effector state (position and linear velocity are used).
+            offset: Displacement :math:`s` of the plane along :math:`n`, in [m].
+            offset_rate: Its rate :math:`\\dot s`, in [m/s].
+        """
+        n = self.normal
+        depth = self._height + offset - float(ee.position @ n)
+        depth_rate = offset_rate - float(ee.velocity @ n)
+        force = penalty_force(depth, depth_rate, self.stiffness, self.damping)
+        return ContactState(depth, depth_rate, force, depth > 0.0)
+
+    def wrench(self, force: float) -> np.ndarray:
+        """``f_ext = [force * n; 0]`` for a normal force magnitude in [N], world axes, (6,)."""
+        out = np.zeros(6)
+        if force:
+            out[:3] = force * self.normal
+        return out
+
+
+def unit_normal(normal: object) -> np.ndarray:
+    """``normal`` as a read-only unit vector (3,); raises InvalidInputError for a zero vector."""
+    n = as_vector(normal, 3, "normal")
+    length = float(np.linalg.norm(n))
+    if length < 1e-12:
+        raise InvalidInputError(f"normal must be a non-zero vector pointing toward the robot, got {n}")
+    n = n / length
+    n.flags.writeable = False
+    return n
+
+
+def check_name(name: object) -> str:
+    """An element name: a non-empty string without ``.`` (it prefixes log keys as
+    ``name.key``)."""
+    if not isinstance(name, str) or not name or "." in name:
+        raise InvalidInputError(f"name must be a non-empty string without '.', got {name!r}")
+    return name
+
+
+class PenaltyWall:
+    """A fixed wall: a plane with unilateral penalty contact (no state).
+
+    Force on the end-effector, world axes: ``f_ext = n max(0, k delta + c delta_dot)`` while
+    ``delta = (point - p) . n > 0``, else 0; no torque (see the module docstring). It is a
+    contact: the tool's force sensor reads ``-f_ext``.
+
+    Args:
+        point: A point of the wall's surface, world axes, in [m], (3,).
+        normal: Surface normal pointing out of the wall toward the robot, (3,) (normalised).
+        stiffness: Contact stiffness, in [N/m].
+        damping: Contact damping, in [N s/m]; ``None`` gives
+            ``critical_damping(stiffness, REFERENCE_EE_MASS)`` (about 733 for the default
+            stiffness): no bounce for the PUMA's end-effector.
+        name: Prefix of its logged signals.
+
+    Logged signals: ``offset`` (always 0, [m], for uniformity with the moving walls),
+    ``depth`` [m], ``force`` (normal force magnitude, [N]), ``in_contact`` (0.0 or 1.0).
+    """
+
+    contact = True
+
+    def __init__(
+        self,
+        point: object,
+        normal: object,
+        stiffness: float = DEFAULT_CONTACT_STIFFNESS,
+        damping: float | None = None,
+        name: str = "wall",
+    ) -> None:
+        self.name = check_name(name)
+        k = as_positive_scalar(stiffness, "stiffness")
+        c = critical_damping(k, REFERENCE_EE_MASS) if damping is None else damping
+        self.surface = PenaltyContact(point, normal, k, c)
+
+    @property
+    def state_size(self) -> int:
+        """0: the wall does not move."""
+        return 0
+
+    @property
+    def point(self) -> np.ndarray:
+        """A point of the surface, world axes, in [m], (3,) (read-only)."""
+        return self.surface.point
+
+    @property
+    def normal(self) -> np.ndarray:
+        """Unit normal toward the robot, world axes, (3,) (read-only)."""
+        return self.surface.normal
+
+    @property
+    def stiffness(self) -> float:
+        """Contact stiffness, in [N/m]."""
+        return self.surface.stiffness
+
+    @property
+    def damping(self) -> float:
+        """Contact damping, in [N s/m]."""
+        return self.surface.damping
+
+    def initial_state(self) -> np.ndarray:
+        """Empty state, shape (0,)."""
+        return np.zeros(0)
+
+    def contact_state(self, ee: EndEffectorState) -> ContactState:
+        """Depth, depth rate and normal force at this instant."""
+        return self.surface.evaluate(ee)
+
+    def evaluate(self, t: float, ee: EndEffectorState, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``f_ext`` in world axes, (6,), and an empty derivative, (0,)."""
+        return self.surface.wrench(self.surface.evaluate(ee).force), np.zeros(0)
+
+    def log(self, t: float, ee: EndEffectorState, state: np.ndarray) -> dict[str, float | np.ndarray]:
+        """``offset``, ``depth``, ``force``, ``in_contact``."""
+        contact = self.surface.evaluate(ee)
+        return {
+            "offset": 0.0,
+            "depth": contact.depth,
+            "force": contact.force,
+            "in_contact": float(contact.in_contact),
+        }
+
+    def __repr__(self) -> str:
+        return (
+            f"PenaltyWall(point={self.point.tolist()}, normal={self.normal.tolist()}, "
+            f"stiffness={self.stiffness}, damping={self.damping}, name={self.name!r})"
+        )
