@@ -187,3 +187,33 @@ def test_measurement_carries_contact_force_only_with_an_environment():
     controller = JointPD(plant, np.array([0.0, 0.8, -2.8]), 50.0, 10.0)
     Simulator(plant, controller).run(0.01, q0=np.array([0.0, 0.8, -2.8]))
     assert isinstance(controller.seen[0], Measurement) and controller.seen[0].contact_force is None
+
+
+def test_pushing_into_a_wall_measures_a_positive_contact_force_equal_to_k_times_depth():
+    """Sign convention end to end: a joint PD whose goal lies 2 cm behind a wall (normal -x)
+    presses into it; the sensor reads +x force (what the tool applies), equal to k * depth."""
+    from puma_control.environment import Environment, PenaltyWall
+
+    plant = load_puma()
+    q_start = np.array([0.0, np.pi / 4, -np.pi])
+    p_start = plant.frame_position(q_start)
+    wall = PenaltyWall(point=p_start + np.array([0.01, 0.0, 0.0]), normal=[-1.0, 0.0, 0.0], stiffness=1e4)
+
+    class PushX:  # task-space spring toward a point 3 cm beyond the start, plus gravity
+        def reset(self, t0, measurement):
+            pass
+
+        def update(self, t, measurement):
+            q, v = measurement.q, measurement.v
+            jacobian = plant.frame_jacobian(q)[:3]
+            force = 200.0 * (p_start + np.array([0.03, 0.0, 0.0]) - plant.frame_position(q)) - 30.0 * jacobian @ v
+            return plant.gravity(q) + jacobian.T @ force - 2.0 * v
+
+    result = Simulator(plant, PushX(), environment=Environment([wall])).run(3.0, q0=q_start)
+    depth = result.environment["wall.depth"][-1]
+    assert depth > 0.0
+    # (the residual 1e-5 N is the contact damper: the arm still creeps at 1e-8 m/s after 3 s)
+    np.testing.assert_allclose(result.contact_force[-1], [1e4 * depth, 0.0, 0.0], atol=1e-3)
+    np.testing.assert_allclose(result.external_wrench[-1, :3], -result.contact_force[-1], atol=1e-12)
+    # The spring of the controller (200 N/m over 3 cm - 1 cm - depth) balances the wall.
+    assert result.contact_force[-1, 0] == pytest.approx(200.0 * (0.02 - depth), rel=1e-3)
