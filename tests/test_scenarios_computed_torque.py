@@ -70,7 +70,7 @@ def test_registry_and_cli_run_write_results_metrics_and_figures(tmp_path, capsys
     assert (folder / "ct-mismatched__main.npz").is_file()
     saved = json.loads((folder / "ct-mismatched__metrics.json").read_text())
     assert saved["metrics"]["rms_error_joints_rad"] > 0
-    assert sorted(p.name for p in folder.glob("*.png")) == ["ct_mismatched_cartesian.png", "ct_mismatched_errors.png", "ct_mismatched_joints.png"]
+    assert sorted(p.name for p in folder.glob("*.png")) == ["ct_mismatched_errors.png", "fig04_ct_mismatched_joints.png", "fig05_ct_mismatched_cartesian.png"]
 
 
 def test_unknown_scenario_is_a_clear_error(capsys):

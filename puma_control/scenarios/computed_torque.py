@@ -47,29 +47,33 @@ def run_computed_torque(plant_variant: str, model_variant: str = "planar", *, pa
     return result, plant, wall
 
 
-def _figures(title: str, figure_prefix: str):
+def _figures(title: str, stems: dict[str, str]):
+    """Figure maker for a computed-torque run; ``stems`` names the joint, error and Cartesian
+    figures (report figure numbers where the report has them)."""
+
     def make(run: ScenarioRun):
         result = run.results["main"]
         plant = load_puma("true")  # same kinematics in every variant
         desired = desired_ee_path(plant, result.telemetry["q_desired"])
         return {
-            f"{figure_prefix}_joints": joint_tracking_figure(result, f"{title}: measured and desired joint positions"),
-            f"{figure_prefix}_errors": joint_error_figure({run.name: result}, f"{title}: joint errors"),
-            f"{figure_prefix}_cartesian": cartesian_path_figure(desired, {"actual": result.ee_position}, f"{title}: end-effector path"),
+            stems["joints"]: joint_tracking_figure(result, f"{title}: measured and desired joint positions"),
+            stems["errors"]: joint_error_figure({run.name: result}, f"{title}: joint errors"),
+            stems["cartesian"]: cartesian_path_figure(desired, {"actual": result.ee_position}, f"{title}: end-effector path"),
         }
 
     return make
 
 
-def _run(name: str, plant_variant: str, payload: float, quick: bool, title: str, note: str) -> ScenarioRun:
+def _run(name: str, plant_variant: str, payload: float, quick: bool, title: str, note: str, stems: dict[str, str]) -> ScenarioRun:
     result, plant, wall = run_computed_torque(plant_variant, payload=payload, quick=quick)
     metrics = joint_tracking_metrics(result, plant)
-    return ScenarioRun(name, {"main": result}, metrics, [note], _figures(title, name.replace("-", "_")), wall)
+    return ScenarioRun(name, {"main": result}, metrics, [note], _figures(title, stems), wall)
 
 
 @scenario("ct-matched", "computed torque, planar plant and planar model: perfect tracking (report Fig. 3)")
 def ct_matched(quick: bool = False) -> ScenarioRun:
-    return _run("ct-matched", "planar", 0.0, quick, "Computed torque, matched models", "models match: the error is the zero-order hold's")
+    stems = {"joints": "fig03_ct_matched_joints", "errors": "ct_matched_errors", "cartesian": "ct_matched_cartesian"}
+    return _run("ct-matched", "planar", 0.0, quick, "Computed torque, matched models", "models match: the error is the zero-order hold's", stems)
 
 
 @scenario("ct-mismatched", "computed torque, true-COM plant and planar model (report Figs. 4-5)")
@@ -77,6 +81,7 @@ def ct_mismatched(quick: bool = False) -> ScenarioRun:
     return _run(
         "ct-mismatched", "true", 0.0, quick, "Computed torque, true plant / planar model",
         "the planar model underestimates H11 (link 2's COM 7.7 cm closer to the joint-1 axis); gravity is the same",
+        {"joints": "fig04_ct_mismatched_joints", "errors": "ct_mismatched_errors", "cartesian": "fig05_ct_mismatched_cartesian"},
     )
 
 
@@ -85,4 +90,5 @@ def ct_payload(quick: bool = False) -> ScenarioRun:
     return _run(
         "ct-payload", "planar", PAYLOAD_MASS, quick, "Computed torque, unknown 2 kg payload",
         "the unmodelled payload's gravity torque is a constant-like disturbance that PD feedback only reduces",
+        {"joints": "ct_payload_joints", "errors": "ct_payload_errors", "cartesian": "ct_payload_cartesian"},
     )

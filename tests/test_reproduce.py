@@ -1,0 +1,53 @@
+"""`puma-control reproduce --quick` end to end: claims table, figures, HTML."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+from puma_control.cli import main
+from puma_control.reproduce import STUDIES
+from puma_control.reproduce.report_claims import REPORT_CLAIMS
+
+
+@pytest.fixture(scope="module")
+def reproduction(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reproduction")
+    code = main(["reproduce", "--quick", "--out", str(out)])
+    return code, out
+
+
+def test_exit_code_is_zero_without_failing_guarantees(reproduction):
+    code, _ = reproduction
+    assert code == 0
+
+
+def test_claims_table_lists_every_claim_with_a_status(reproduction):
+    _, out = reproduction
+    markdown = (out / "report.md").read_text()
+    for claim in REPORT_CLAIMS:
+        row = next(line for line in markdown.splitlines() if line.startswith(f"| {claim.key} |"))
+        assert re.search(r"\| (PASS|FAIL|NOT EVALUATED)", row), row
+        if claim.guaranteed:
+            assert "PASS (guaranteed)" in row
+
+
+def test_every_figure_is_written_and_embedded_in_the_html(reproduction):
+    _, out = reproduction
+    pngs = sorted((out / "figures").glob("*.png"))
+    assert len(pngs) >= 3 * len(STUDIES) // 2
+    page = (out / "report.html").read_text()
+    assert page.count('src="data:image/png;base64,') == len(pngs)
+    assert "http://" not in page and "https://" not in page  # opens without a server or network
+    for png in pngs:
+        assert f'id="{png.stem}"' in page
+
+
+def test_every_study_saved_loadable_results(reproduction):
+    from puma_control.simulation import SimulationResult
+
+    _, out = reproduction
+    files = sorted((out / "results").glob("*.npz"))
+    assert {f.name.split("__")[0] for f in files} == set(STUDIES)
+    assert len(SimulationResult.load(files[0])) > 0
