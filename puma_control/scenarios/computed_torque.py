@@ -31,13 +31,13 @@ def run_computed_torque(plant_variant: str, model_variant: str = "planar", *, pa
         plant_variant: ``"true"`` or ``"planar"`` PUMA as the plant.
         model_variant: The controller's model.
         payload: Unknown point mass at the flange, in [kg] (plant only).
-        quick: Shorten the trajectory to 2 s (tests).
+        quick: Run only the first 2 s of the same trajectory (tests).
 
     Returns:
         ``(result, plant, wall_time)``.
     """
     duration = 2.0 if quick else 10.0
-    reference = report_joint_trajectory(duration)
+    reference = report_joint_trajectory()
     plant = load_puma(plant_variant)
     if payload:
         plant = plant.with_payload(payload)
