@@ -81,6 +81,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
         run = entry.run(quick=args.quick)
         out = Path(args.out) / entry.name
         written = run.save(out, figures=args.plot)
+        if args.view:
+            from puma_control.viz import save_result_html
+
+            written += [save_result_html(result, out / f"{entry.name}__{label}_3d.html") for label, result in run.results.items()]
         print(f"== {entry.name}: {entry.summary}")
         print(f"   wall time {run.wall_time:.2f} s; wrote {len(written)} files to {out}")
         for key, value in run.metrics.items():
@@ -126,6 +130,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", default="results", help="output folder; each scenario writes into OUT/NAME (default: ./results)")
     run.add_argument("--plot", action="store_true", help="also write the scenario's figures as PNG")
     run.add_argument("--quick", action="store_true", help="shortened runs (for tests and a first look)")
+    run.add_argument("--view", action="store_true", help="also write a 3-D animation of each result (Meshcat, self-contained HTML)")
     run.set_defaults(handler=_cmd_run)
     repro = sub.add_parser("reproduce", help="run every study of the source report; write figures, results and the claims table")
     repro.add_argument("--out", default="reproduction", help="output folder (default: ./reproduction)")
