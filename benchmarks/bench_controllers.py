@@ -22,7 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 from puma_control import load_puma
-from puma_control.controllers import ComputedTorque, Measurement
+from puma_control.controllers import ComputedTorque, EndEffectorForceBound, Measurement, SlidingAdaptive, SlidingRobust
 from puma_control.scenarios.common import report_joint_trajectory
 from puma_control.simulation import Simulator
 
@@ -42,7 +42,13 @@ def per_call_times(function: Callable[[], object], calls: int, repeats: int) -> 
 
 def controller_factories(model, reference):
     """Controllers to time, name -> zero-argument constructor."""
-    return {"computed_torque": lambda: ComputedTorque(model, reference, kp=100.0, kd=20.0)}
+    return {
+        "computed_torque": lambda: ComputedTorque(model, reference, kp=100.0, kd=20.0),
+        "sliding_adaptive (30 parameters)": lambda: SlidingAdaptive(model, reference, k=10.0, lam=10.0, adaptation_gain=1000.0),
+        "sliding_adaptive (base parameters)": lambda: SlidingAdaptive(model, reference, k=10.0, lam=10.0, adaptation_gain=1000.0, base_parameters=True),
+        "sliding_robust (constant F)": lambda: SlidingRobust(model, reference, np.array([80.0, 75.0, 350.0]), lam=50.0, eta=1.0),
+        "sliding_robust (state-varying F)": lambda: SlidingRobust(model, reference, EndEffectorForceBound(model, 200.0), lam=50.0, eta=1.0),
+    }
 
 
 def main() -> None:

@@ -1,0 +1,337 @@
+"""Sliding adaptive control (Slotine & Li 1987; *Applied Nonlinear Control* §9.2).
+
+With the tracking error ``e = q - q_d`` and a positive-definite Λ, the reference velocity, its
+derivative and the sliding variable are
+
+    v_r = v_d - Λ e,      a_r = a_d - Λ de,      s = v - v_r = de + Λ e.
+
+The dynamics are linear in the inertial parameters pi, and so is the combination the control
+law needs, through the Slotine–Li regressor ``Y_SL``:
+
+    H(q) a_r + C(q, v) v_r + g(q) = Y_SL(q, v, v_r, a_r) pi.
+
+The controller applies
+
+    tau = Y_SL â - K s,            dâ/dt = -P Y_SLᵀ s,
+
+with K and the adaptation gain P positive definite. For the rigid plant
+``H dv/dt + C v + g = tau`` whose regressor structure is the controller's (same kinematics, any
+inertial parameters: the true-COM PUMA, a payload), ``H ds/dt + C s = Y_SL ã - K s`` with
+``ã = â - pi``, and
+
+    V = ½ sᵀ H s + ½ ãᵀ P⁻¹ ã,     dV/dt = -sᵀ K s <= 0
+
+(``dH/dt = C + Cᵀ``), so s -> 0 and e -> 0; â converges to the true parameters only on a
+persistently exciting trajectory, and only in the base-parameter subspace (the others do not
+act). See :mod:`puma_control.controllers.base_parameters`.
+
+**The regressor.** One call of Pinocchio's ``computeJointTorqueRegressor`` gives
+``Y(q, w, a) pi = H a + C(q, w) w + g``, not ``C(q, v) v_r``. Because ``C(q, v) w`` of the
+Christoffel form is a symmetric bilinear form ``B(v, w)`` (and ``C(q, w) w = B(w, w)``), the
+polarisation identity ``B(v, w) = (B(v+w, v+w) - B(v-w, v-w)) / 4`` gives
+
+    three-call:  Y_SL = Y(q, 0, a_r) + (Y(q, v + v_r, 0) - Y(q, v - v_r, 0)) / 4,
+
+where ``Y(q, 0, a_r)`` holds g once and the g of the two velocity terms cancel. Scaling the
+arguments (``B`` is homogeneous of degree 2) folds it into two calls:
+
+    two-call:    Y_SL = 5/4 Y(q, (v + v_r)/√5, 4/5 a_r) - 1/4 Y(q, v - v_r, 0)
+
+(check: ``5/4 (4/5 H a_r + B(v+v_r)/5 + g) - 1/4 (B(v-v_r) + g) = H a_r + B(v, v_r) + g``).
+Both are exact; the two-call form is the default (the regressor calls are the update's cost).
+
+**Discrete time.** The controller runs at the control period ``dt = t_k - t_{k-1}`` (taken
+from consecutive calls). At ``t_k`` it integrates the estimate over ``[t_{k-1}, t_k]`` with the
+right-endpoint rule, ``â_k = â_{k-1} - dt P Y_SL(t_k)ᵀ s(t_k)`` (the integrand at ``t_k`` is
+known: it is measured now), then applies ``tau_k = Y_SL(t_k) â_k - K s(t_k)`` until ``t_{k+1}``.
+Paired with the plant's forward motion under the held torque, this is a symplectic-Euler
+step of the ``s``–``ã`` oscillator ``H ds/dt = Y_SL ã - K s``, ``dã/dt = -P Y_SLᵀ s`` (frequency
+``ω² = eig(H⁻¹ Y_SL P Y_SLᵀ)``), stable for ``ω dt < 2``. On the report's study (P = 1000) ω
+is about 550 rad/s: the 1 kHz loop runs at ``ω dt ≈ 0.55``, a 3 ms period still works and
+4 ms (``ω dt ≈ 2.2``) diverges. The left-endpoint (explicit Euler) rule, ``s`` from one
+period earlier, puts a delay into that loop; on the same run it tracks about 15 times worse. The
+first update after :meth:`SlidingAdaptive.reset` has ``dt = 0`` and leaves the estimate
+unchanged.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from puma_control.controllers.base import Measurement, gain_matrix
+from puma_control.controllers.base_parameters import BaseParameters
+from puma_control.controllers.base_parameters import base_parameters as find_base_parameters
+from puma_control.errors import InvalidInputError
+from puma_control.model.pinocchio_model import unchecked
+from puma_control.model.protocol import RobotModel
+from puma_control.trajectories import Trajectory
+from puma_control.validation import as_vector
+
+if TYPE_CHECKING:  # controllers do not depend on the simulation package at run time
+    from puma_control.simulation.result import SimulationResult
+
+REGRESSOR_METHODS = ("two-call", "three-call")
+"""How :func:`slotine_li_regressor` combines regressor calls (see the module docstring)."""
+
+_SQRT5 = math.sqrt(5.0)
+
+
+def _combine(call, q, v, v_r, a_r, method: str, zeros: np.ndarray) -> np.ndarray:
+    if method == "two-call":
+        out = call(q, (v + v_r) / _SQRT5, 0.8 * a_r)
+        out *= 1.25
+        out -= 0.25 * call(q, v - v_r, zeros)
+        return out
+    out = call(q, v + v_r, zeros)
+    out -= call(q, v - v_r, zeros)
+    out *= 0.25
+    out += call(q, zeros, a_r)
+    return out
+
+
+def _diagonal(matrix: np.ndarray) -> np.ndarray | None:
+    """The diagonal of a diagonal matrix (elementwise products are cheaper than matmuls),
+    else None."""
+    diagonal = np.diag(matrix).copy()
+    return diagonal if np.array_equal(np.diag(diagonal), matrix) else None
+
+
+def slotine_li_regressor(
+    model: RobotModel,
+    q: np.ndarray,
+    v: np.ndarray,
+    v_r: np.ndarray,
+    a_r: np.ndarray,
+    *,
+    method: str = "two-call",
+) -> np.ndarray:
+    """The Slotine–Li regressor with ``Y_SL @ model.parameters() == H a_r + C(q, v) v_r + g``.
+
+    Args:
+        model: Robot model (only its kinematics matter).
+        q: Joint positions, in [rad], shape (nq,).
+        v: Joint velocities, in [rad/s], shape (nv,).
+        v_r: Reference velocity, in [rad/s], shape (nv,).
+        a_r: Reference acceleration, in [rad/s^2], shape (nv,).
+        method: ``"two-call"`` or ``"three-call"`` (the same matrix; see the module docstring).
+
+    Returns:
+        Y_SL, shape (nv, 10 * nbodies); its columns have the units of torque per parameter.
+    """
+    if method not in REGRESSOR_METHODS:
+        raise InvalidInputError(f"method must be one of {REGRESSOR_METHODS}, got {method!r}")
+    nv = model.nv
+    q = as_vector(q, model.nq, "q")
+    v, v_r, a_r = as_vector(v, nv, "v"), as_vector(v_r, nv, "v_r"), as_vector(a_r, nv, "a_r")
+    return _combine(model.regressor, q, v, v_r, a_r, method, np.zeros(nv))
+
+
+class SlidingAdaptive:
+    """Slotine–Li sliding adaptive joint-space controller.
+
+    Args:
+        model: The controller's model: its kinematics give the regressor, its inertial
+            parameters the initial estimate.
+        reference: Joint trajectory ``q_d(t)`` with velocity and acceleration, in [rad].
+        k: Feedback gain K on s, in [N m s/rad]: scalar, vector (nv,) or SPD matrix.
+        lam: Λ, in [1/s]: scalar, vector (nv,) or SPD matrix (the sliding surface
+            ``s = de + Λ e``; each error decays as ``exp(-λ t)`` on it).
+        adaptation_gain: P, in [(parameter unit)² / (N m rad)] (``dâ/dt = -P Y_SLᵀ s``):
+            scalar, vector of one value per adapted parameter, or an SPD matrix of that size.
+        base_parameters: ``False``: adapt all ``10 * nbodies`` standard parameters;
+            ``True``: adapt only the base parameters (found from the model's regressor with
+            :func:`~puma_control.controllers.base_parameters.base_parameters`); or a
+            :class:`BaseParameters` to use.
+        initial_estimate: Initial â (standard or base, as adapted); default: from ``model``.
+        regressor: ``"two-call"`` (default) or ``"three-call"`` Slotine–Li regressor.
+
+    Telemetry (each control step): ``q_desired`` and ``q_error`` [rad], ``s`` [rad/s], and
+    ``parameter_estimate`` (the adapted vector â after this step's update).
+
+    Raises:
+        GainError: A gain of the wrong shape or not symmetric positive definite.
+        InvalidInputError: Wrong ``initial_estimate`` size or an unknown ``regressor``.
+    """
+
+    def __init__(
+        self,
+        model: RobotModel,
+        reference: Trajectory,
+        *,
+        k: object = 10.0,
+        lam: object = 10.0,
+        adaptation_gain: object = 1000.0,
+        base_parameters: bool | BaseParameters = False,
+        initial_estimate: np.ndarray | None = None,
+        regressor: str = "two-call",
+    ) -> None:
+        if regressor not in REGRESSOR_METHODS:
+            raise InvalidInputError(f"regressor must be one of {REGRESSOR_METHODS}, got {regressor!r}")
+        if reference.dim != model.nq:
+            raise InvalidInputError(f"the reference has {reference.dim} components but the model has nq = {model.nq}")
+        nv = model.nv
+        self.model = model
+        self.reference = reference
+        self.regressor_method = regressor
+        self.k = gain_matrix(k, nv, "k")
+        self.lam = gain_matrix(lam, nv, "lam")
+        self._k_diagonal, self._lam_diagonal = _diagonal(self.k), _diagonal(self.lam)
+        standard = np.asarray(model.parameters(), dtype=np.float64)
+        if base_parameters is True:
+            self.base: BaseParameters | None = find_base_parameters(model)
+        elif isinstance(base_parameters, BaseParameters):
+            if base_parameters.size != standard.shape[0]:
+                raise InvalidInputError(
+                    f"the base-parameter set is for {base_parameters.size} standard parameters, "
+                    f"the model has {standard.shape[0]}"
+                )
+            self.base = base_parameters
+        elif base_parameters is False:
+            self.base = None
+        else:
+            raise InvalidInputError(f"base_parameters must be True, False or a BaseParameters, got {base_parameters!r}")
+        self.model_parameters = standard
+        size = standard.shape[0] if self.base is None else self.base.rank
+        self.adaptation_gain = gain_matrix(adaptation_gain, size, "adaptation_gain")
+        self._gain_diagonal = _diagonal(self.adaptation_gain)
+        self.adaptation_gain_inverse = np.linalg.inv(self.adaptation_gain)
+        default = standard if self.base is None else self.base.from_standard(standard)
+        self.initial_estimate = (
+            default.copy() if initial_estimate is None else as_vector(initial_estimate, size, "initial_estimate")
+        )
+        self._call = unchecked(model).regressor  # the update checks q and v once
+        self._columns = None if self.base is None else self.base.independent
+        self._zeros = np.zeros(nv)
+        self._estimate = self.initial_estimate.copy()
+        self._t_prev: float | None = None
+        self._error = np.zeros(nv)
+        self._s = np.zeros(nv)
+        self._desired = np.zeros(model.nq)
+        self._gradient = np.empty(size)
+
+    # ------------------------------------------------------------------------------ state
+
+    @property
+    def parameter_count(self) -> int:
+        """Number of adapted parameters (standard or base)."""
+        return int(self.initial_estimate.shape[0])
+
+    @property
+    def estimate(self) -> np.ndarray:
+        """The current estimate â (a copy), standard or base parameters, shape (n,)."""
+        return self._estimate.copy()
+
+    def estimated_parameters(self) -> np.ndarray:
+        """The current estimate as standard parameters (for base adaptation: the dependent
+        ones held at the model's values, which the dynamics do not see), shape (10 nbodies,)."""
+        if self.base is None:
+            return self._estimate.copy()
+        return self.base.to_standard(self._estimate, self.model_parameters)
+
+    def estimated_model(self) -> RobotModel:
+        """The controller's model with the current estimate as its inertial parameters."""
+        return self.model.with_parameters(self.estimated_parameters())
+
+    def true_estimate_of(self, parameters: np.ndarray) -> np.ndarray:
+        """What â converges to for a plant with standard parameters ``parameters``: the
+        parameters themselves, or their base combination."""
+        values = as_vector(parameters, self.model_parameters.shape[0], "parameters")
+        return values.copy() if self.base is None else self.base.from_standard(values)
+
+    # ------------------------------------------------------------------------------ control
+
+    def reset(self, t0: float, measurement: Measurement) -> None:
+        """Restart at ``t0`` [s] from the initial estimate."""
+        self._estimate = self.initial_estimate.copy()
+        self._t_prev = float(t0)
+        self._sliding(t0, measurement)
+
+    def _sliding(self, t: float, measurement: Measurement):
+        q = as_vector(measurement.q, self.model.nq, "measurement.q")
+        v = as_vector(measurement.v, self.model.nv, "measurement.v")
+        desired = self.reference.evaluate(t)
+        error = q - desired.position
+        error_rate = v - desired.velocity
+        if self._lam_diagonal is not None:
+            v_r = desired.velocity - self._lam_diagonal * error
+            a_r = desired.acceleration - self._lam_diagonal * error_rate
+        else:
+            v_r = desired.velocity - self.lam @ error
+            a_r = desired.acceleration - self.lam @ error_rate
+        self._error, self._desired = error, desired.position
+        self._s = v - v_r
+        return q, v, v_r, a_r
+
+    def update(self, t: float, measurement: Measurement) -> np.ndarray:
+        """Advance the estimate over ``[t_prev, t]`` and return ``tau = Y_SL â - K s`` [N m]."""
+        if self._t_prev is None:
+            self.reset(t, measurement)
+        dt = float(t) - self._t_prev
+        if dt < 0.0:
+            raise InvalidInputError(
+                f"update at t = {t} s is before the previous call at {self._t_prev} s; call reset() to restart"
+            )
+        q, v, v_r, a_r = self._sliding(t, measurement)
+        y_sl = _combine(self._call, q, v, v_r, a_r, self.regressor_method, self._zeros)
+        if self._columns is not None:
+            y_sl = y_sl[:, self._columns]
+        s = self._s
+        if dt > 0.0:
+            np.matmul(y_sl.T, s, out=self._gradient)  # Y_SL^T s
+            if self._gain_diagonal is not None:
+                self._gradient *= self._gain_diagonal
+                self._gradient *= dt
+                self._estimate -= self._gradient
+            else:
+                self._estimate -= dt * (self.adaptation_gain @ self._gradient)
+        self._t_prev = float(t)
+        feedback = self._k_diagonal * s if self._k_diagonal is not None else self.k @ s
+        return y_sl @ self._estimate - feedback
+
+    def telemetry(self) -> dict[str, np.ndarray]:
+        """``q_desired``, ``q_error`` [rad], ``s`` [rad/s] and ``parameter_estimate`` (â)."""
+        return {
+            "q_desired": self._desired,
+            "q_error": self._error,
+            "s": self._s,
+            "parameter_estimate": self._estimate.copy(),
+        }
+
+    def describe(self) -> dict[str, object]:
+        return {
+            "controller": "SlidingAdaptive",
+            "model": self.model.name,
+            "k": self.k.tolist(),
+            "lam": self.lam.tolist(),
+            "adaptation_gain": np.diag(self.adaptation_gain).tolist()
+            if self._gain_diagonal is not None
+            else self.adaptation_gain.tolist(),
+            "parameters": "base" if self.base is not None else "standard",
+            "parameter_count": self.parameter_count,
+            "regressor": self.regressor_method,
+            "initial_estimate": self.initial_estimate.tolist(),
+        }
+
+    # ------------------------------------------------------------------------------ analysis
+
+    def lyapunov(
+        self, result: SimulationResult, plant: RobotModel, true_parameters: np.ndarray | None = None
+    ) -> np.ndarray:
+        """The Lyapunov function ``V = ½ sᵀ H s + ½ ãᵀ P⁻¹ ã`` along a run of this controller.
+
+        Args:
+            result: A run with this controller's telemetry (``s``, ``parameter_estimate``).
+            plant: The simulated robot (its H(q) and, by default, its parameters).
+            true_parameters: Standard parameters of the plant (default ``plant.parameters()``).
+
+        Returns:
+            V at every row of ``result``, in [J], shape (N,).
+        """
+        truth = self.true_estimate_of(plant.parameters() if true_parameters is None else true_parameters)
+        s = result.telemetry["s"]
+        error = result.telemetry["parameter_estimate"] - truth
+        kinetic = np.array([si @ plant.mass_matrix(qi) @ si for qi, si in zip(result.q, s, strict=True)])
+        return 0.5 * kinetic + 0.5 * np.einsum("ij,jk,ik->i", error, self.adaptation_gain_inverse, error)

@@ -1,0 +1,314 @@
+"""Sliding robust control with a time-varying boundary layer (Slotine & Li, *Applied
+Nonlinear Control*, §7.1-7.2; per joint, with the controller's own model).
+
+With ``e = q - q_d`` and a diagonal Λ = diag(λ_j), the sliding variable is ``s = de + Λ e``.
+Write the plant as ``dv/dt = f + H⁻¹ tau`` and the model's estimate of the drift as
+``f̂ = -H⁻¹ (C v + g)``; the uncertainty bound F (per joint, in [rad/s²]) satisfies
+``|f - f̂| <= F``: constant, or state-varying such as the end-effector force bound of
+:mod:`puma_control.controllers.disturbance_bound`. The control law is
+
+    tau = H(q) (a_d - Λ de - K sat(s / φ)) + C(q, v) v + g(q),
+
+which makes ``ds_j/dt = (f - f̂)_j - K_j sat(s_j / φ_j)``. Per joint, with ``η_j > 0``:
+
+    dφ/dt + λ φ = F + η,          K = F + η - dφ/dt            (so K = λ φ).
+
+Outside the boundary layer ``|s| > φ`` this gives ``d|s|/dt <= dφ/dt - η``: the state reaches
+the layer in finite time and, once inside, never leaves it, since on its edge ``s`` moves
+slower than the edge does, by at least η. Inside it, ``ds/dt = -λ s + (f - f̂)``: s is the
+first-order low-pass (corner λ) of the uncertainty, and e is s low-passed again
+(``de/dt = -λ e + s``), so ``|e| <= φ / λ`` (the report's Fig. 12 cascade). For constant F,
+φ converges to ``(F + η) / λ``.
+
+The general form of §7.2.3 evaluates the filter's input at the desired state:
+``dφ/dt + λ φ = F(q_d) + η`` and ``K = F(q) - F(q_d) + λ φ``; ``bound_at="desired"`` selects
+it (two bound evaluations per step), ``"measured"`` (default) uses F(q) in both, as above.
+``switching="sign"`` replaces ``sat(s/φ)`` by ``sign(s)`` with ``K = F + η``: the ideal sliding
+mode, which chatters at the control rate.
+
+**Discrete time.** At ``t_k`` the controller integrates φ over ``[t_{k-1}, t_k]`` exactly for
+the filter input held at its value at ``t_k`` (measured now):
+``φ_k = exp(-λ dt) φ_{k-1} + (1 - exp(-λ dt)) (F_k + η) / λ``, with ``dt = t_k - t_{k-1}`` from
+consecutive calls; this is exact for constant F and unconditionally stable. Then
+``dφ/dt_k = F_k + η - λ φ_k`` and ``K_k = F_k + η - dφ/dt_k``. The initial width is the steady
+value ``φ_0 = (F(q_0) + η) / λ`` at the initial state unless ``phi0`` is given.
+
+**Model dynamics.** ``dynamics="rnea"`` (default) evaluates ``H u + C v + g`` in one RNEA
+pass; ``"matrices"`` forms ``H(q) u + (C v + g)`` from the mass matrix and the nonlinear
+effects (the textbook form, term by term), and hands H to an :class:`EndEffectorForceBound`
+on the same model, which then solves with it instead of computing ``H⁻¹`` itself. For a
+:class:`PinocchioModel` both use its unchecked twin (the update checks q and v once). Either way the update costs about 20 µs with a constant F and
+35 µs with the state-varying one (3-DOF PUMA, one core of this machine), of which the bound
+is about 10 µs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from puma_control.controllers.base import Measurement, gain_matrix
+from puma_control.controllers.disturbance_bound import EndEffectorForceBound
+from puma_control.errors import GainError, InvalidInputError
+from puma_control.model.pinocchio_model import unchecked
+from puma_control.model.protocol import RobotModel
+from puma_control.trajectories import Trajectory
+from puma_control.validation import as_vector
+
+SWITCHING = ("sat", "sign")
+"""Switching functions: the boundary-layer saturation or the discontinuous sign."""
+BOUND_AT = ("measured", "desired")
+"""Where the boundary-layer filter evaluates a state-varying bound."""
+DYNAMICS = ("rnea", "matrices")
+"""How the model's ``H u + C v + g`` is computed."""
+
+BoundLike = np.ndarray | float | Callable[[np.ndarray], np.ndarray]
+
+
+class SlidingRobust:
+    """Sliding robust joint-space controller with a per-joint, time-varying boundary layer.
+
+    Args:
+        model: The controller's model (H, C, g).
+        reference: Joint trajectory ``q_d(t)`` with velocity and acceleration, in [rad].
+        bound: The uncertainty bound F in [rad/s²]: a non-negative scalar or (nv,) vector
+            (constant), or a callable ``q -> F(q)`` of shape (nv,) (state-varying), such as
+            :class:`~puma_control.controllers.disturbance_bound.EndEffectorForceBound`.
+        lam: Λ in [1/s]: positive scalar, vector (nv,) or diagonal matrix (the boundary layer
+            is per joint, so Λ must be diagonal).
+        eta: η in [rad/s²], > 0: scalar or (nv,); the reaching margin.
+        switching: ``"sat"`` (boundary layer, default) or ``"sign"``.
+        phi0: Initial boundary-layer width in [rad/s] (scalar or (nv,), > 0); default the
+            steady value ``(F(q0) + η) / λ`` at :meth:`reset`.
+        bound_at: ``"measured"`` (default) or ``"desired"`` (see the module docstring).
+        dynamics: ``"rnea"`` (default) or ``"matrices"``.
+
+    Telemetry (each control step): ``q_desired``, ``q_error`` [rad], ``s`` [rad/s], ``phi``
+    (φ, [rad/s]), ``k`` (K, [rad/s²]) and ``bound`` (F at the measured state, [rad/s²]).
+
+    Raises:
+        GainError: Λ not positive diagonal, η not positive, a bound with negative entries.
+        InvalidInputError: Unknown option, wrong sizes.
+    """
+
+    def __init__(
+        self,
+        model: RobotModel,
+        reference: Trajectory,
+        bound: BoundLike,
+        *,
+        lam: object = 50.0,
+        eta: object = 1.0,
+        switching: str = "sat",
+        phi0: object | None = None,
+        bound_at: str = "measured",
+        dynamics: str = "rnea",
+    ) -> None:
+        for name, value, allowed in (
+            ("switching", switching, SWITCHING),
+            ("bound_at", bound_at, BOUND_AT),
+            ("dynamics", dynamics, DYNAMICS),
+        ):
+            if value not in allowed:
+                raise InvalidInputError(f"{name} must be one of {allowed}, got {value!r}")
+        if reference.dim != model.nq:
+            raise InvalidInputError(f"the reference has {reference.dim} components but the model has nq = {model.nq}")
+        nv = model.nv
+        self.model = model
+        self.reference = reference
+        lam_matrix = gain_matrix(lam, nv, "lam")
+        if np.count_nonzero(lam_matrix - np.diag(np.diag(lam_matrix))):
+            raise GainError(f"lam must be diagonal (one boundary layer per joint), got\n{lam_matrix}")
+        self.lam = np.diag(lam_matrix).copy()
+        self.eta = self._positive_vector(eta, "eta")
+        self.switching = switching
+        self.bound_at = bound_at
+        self.dynamics = dynamics
+        if callable(bound):
+            self.bound: Callable[[np.ndarray], np.ndarray] | None = bound
+            self.constant_bound: np.ndarray | None = None
+        else:
+            values = np.asarray(bound, dtype=np.float64)
+            values = np.full(nv, float(values)) if values.ndim == 0 else values
+            values = as_vector(values, nv, "bound")
+            if (values < 0).any():
+                raise GainError(f"the bound F must be >= 0, got {values}")
+            self.bound = None
+            self.constant_bound = values
+        self.phi0 = None if phi0 is None else self._positive_vector(phi0, "phi0")
+        self._dynamics = unchecked(model)  # the update checks q and v once
+        self._share_mass = dynamics == "matrices" and isinstance(bound, EndEffectorForceBound) and bound.model is model
+        self._decay_dt = -1.0
+        self._decay = np.ones(nv)
+        self._t_prev: float | None = None
+        self._phi = np.ones(nv)
+        self._zero = np.zeros(nv)
+        self._error = self._s = self._k = self._bound_now = self._zero
+        self._desired = np.zeros(model.nq)
+
+    def _positive_vector(self, value: object, name: str) -> np.ndarray:
+        array = np.asarray(value, dtype=np.float64)
+        array = np.full(self.model.nv, float(array)) if array.ndim == 0 else array
+        array = as_vector(array, self.model.nv, name)
+        if (array <= 0).any():
+            raise GainError(f"{name} must be > 0, got {array}")
+        return array
+
+    @property
+    def state_varying(self) -> bool:
+        """True if F depends on the state."""
+        return self.bound is not None
+
+    def _evaluate_bound(self, q: np.ndarray, mass: np.ndarray | None) -> np.ndarray:
+        if self.bound is None:
+            return self.constant_bound
+        values = self.bound(q, mass) if mass is not None else self.bound(q)
+        values = np.asarray(values, dtype=np.float64)
+        if values.shape != (self.model.nv,) or not np.isfinite(values).all() or (values < 0).any():
+            raise InvalidInputError(
+                f"the bound must return finite values >= 0 of shape ({self.model.nv},), got {values}"
+            )
+        return values
+
+    def reset(self, t0: float, measurement: Measurement) -> None:
+        """Restart at ``t0`` [s]; φ starts at ``phi0`` or at ``(F(q0) + η) / λ``."""
+        q = as_vector(measurement.q, self.model.nq, "measurement.q")
+        desired = self.reference.evaluate(t0)
+        at = desired.position if self.bound_at == "desired" else q
+        self._phi = (
+            self.phi0.copy() if self.phi0 is not None else (self._evaluate_bound(at, None) + self.eta) / self.lam
+        )
+        self._t_prev = float(t0)
+
+    def update(self, t: float, measurement: Measurement) -> np.ndarray:
+        """Advance φ over ``[t_prev, t]`` and return the torque in [N m], shape (nv,)."""
+        if self._t_prev is None:
+            self.reset(t, measurement)
+        dt = float(t) - self._t_prev
+        if dt < 0.0:
+            raise InvalidInputError(
+                f"update at t = {t} s is before the previous call at {self._t_prev} s; call reset() to restart"
+            )
+        model = self.model
+        q = as_vector(measurement.q, model.nq, "measurement.q")
+        v = as_vector(measurement.v, model.nv, "measurement.v")
+        desired = self.reference.evaluate(t)
+        error = q - desired.position
+        error_rate = v - desired.velocity
+        s = error_rate + self.lam * error
+
+        mass = self._dynamics.mass_matrix(q) if self.dynamics == "matrices" else None
+        bound_now = self._evaluate_bound(q, mass if self._share_mass else None)
+        filter_input = (
+            self._evaluate_bound(desired.position, None) if self.bound_at == "desired" else bound_now
+        ) + self.eta
+        if dt > 0.0:
+            if dt != self._decay_dt:
+                self._decay = np.exp(-self.lam * dt)
+                self._decay_dt = dt
+            self._phi = self._decay * self._phi + (1.0 - self._decay) * (filter_input / self.lam)
+        phi = self._phi
+        if self.switching == "sat":
+            phi_rate = filter_input - self.lam * phi
+            gain = bound_now + self.eta - phi_rate
+            switch = np.minimum(np.maximum(s / phi, -1.0), 1.0)  # sat(s / phi); np.clip costs 3x more
+        else:
+            gain = bound_now + self.eta
+            switch = np.sign(s)
+        u = desired.acceleration - self.lam * error_rate - gain * switch
+        self._error, self._desired, self._s, self._k, self._bound_now = error, desired.position, s, gain, bound_now
+        self._t_prev = float(t)
+        if mass is None:
+            return self._dynamics.inverse_dynamics(q, v, u)
+        return mass @ u + self._dynamics.nonlinear_effects(q, v)
+
+    def telemetry(self) -> dict[str, np.ndarray]:
+        """``q_desired``, ``q_error`` [rad], ``s``, ``phi`` [rad/s], ``k``, ``bound`` [rad/s²]."""
+        return {
+            "q_desired": self._desired,
+            "q_error": self._error,
+            "s": self._s,
+            "phi": self._phi.copy(),
+            "k": self._k,
+            "bound": self._bound_now.copy(),
+        }
+
+    def describe(self) -> dict[str, object]:
+        bound = (
+            self.constant_bound.tolist()
+            if self.bound is None
+            else (self.bound.describe() if hasattr(self.bound, "describe") else repr(self.bound))
+        )
+        return {
+            "controller": "SlidingRobust",
+            "model": self.model.name,
+            "lam": self.lam.tolist(),
+            "eta": self.eta.tolist(),
+            "bound": bound,
+            "switching": self.switching,
+            "bound_at": self.bound_at,
+            "dynamics": self.dynamics,
+            "phi0": None if self.phi0 is None else self.phi0.tolist(),
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class BoundaryLayerStatistics:
+    """How a run's sliding variable sat in the boundary layer, per joint.
+
+    Attributes:
+        reach_time: First time with ``|s_j| <= φ_j``, in [s], shape (nv,); NaN if never.
+        in_layer_fraction: Fraction of the samples from ``reach_time`` on with
+            ``|s_j| <= φ_j``, in [0, 1], shape (nv,) (0 if never reached).
+        rms_s: Time-weighted RMS of s over the whole run, in [rad/s], shape (nv,).
+        max_ratio: Largest ``|s_j| / φ_j`` after ``reach_time``, shape (nv,) (> 1: the
+            state left the layer); NaN if never reached.
+    """
+
+    reach_time: np.ndarray
+    in_layer_fraction: np.ndarray
+    rms_s: np.ndarray
+    max_ratio: np.ndarray
+
+    @property
+    def stayed_inside(self) -> np.ndarray:
+        """Per joint: reached the layer and never left it, shape (nv,) of bool."""
+        return np.isfinite(self.reach_time) & (self.in_layer_fraction == 1.0)
+
+
+def boundary_layer_statistics(t: np.ndarray, s: np.ndarray, phi: np.ndarray) -> BoundaryLayerStatistics:
+    """Reaching time, time in the layer after it, RMS of s and the largest ``|s| / φ``.
+
+    Args:
+        t: Sample times, in [s], shape (N,), uniformly sampled (fractions count samples).
+        s: Sliding variable, in [rad/s], shape (N, nv).
+        phi: Boundary-layer width, in [rad/s], shape (N, nv) or (nv,) (constant), > 0.
+    """
+    from puma_control.analysis.metrics import rms
+
+    s = np.asarray(s, dtype=np.float64)
+    phi = np.broadcast_to(np.asarray(phi, dtype=np.float64), s.shape)
+    if s.ndim != 2 or np.asarray(t).shape != (s.shape[0],):
+        raise InvalidInputError(
+            f"s must have shape (N, nv) with N = len(t), got {s.shape} and t of shape {np.shape(t)}"
+        )
+    if (phi <= 0).any():
+        raise InvalidInputError("phi must be > 0")
+    ratio = np.abs(s) / phi
+    inside = ratio <= 1.0
+    nv = s.shape[1]
+    reach = np.full(nv, np.nan)
+    fraction = np.zeros(nv)
+    worst = np.full(nv, np.nan)
+    for j in range(nv):
+        hits = np.flatnonzero(inside[:, j])
+        if hits.size:
+            first = hits[0]
+            reach[j] = t[first]
+            fraction[j] = inside[first:, j].mean()
+            worst[j] = ratio[first:, j].max()
+    return BoundaryLayerStatistics(
+        reach_time=reach, in_layer_fraction=fraction, rms_s=np.asarray(rms(t, s)), max_ratio=worst
+    )
