@@ -17,6 +17,16 @@ STUDIES = (
     "ct-matched",
     "ct-mismatched",
     "ct-payload",
+    "adaptive-p1000",
+    "adaptive-p1",
+    "adaptive-payload",
+    "robust-bound",
+    "robust-constant-150",
+    "robust-constant-250",
+    "robust-matched-150",
+    "robust-varying-150",
+    "ct-disturbed-150",
+    "robust-sign-150",
 )
 """The scenarios the reproduction runs, in the report's order."""
 

@@ -81,7 +81,7 @@ def _force(magnitude: float) -> list[AppliedWrench]:
     return [AppliedWrench([magnitude] * 3, frame="ee", name="disturbance")]
 
 
-def run_robust(force: float, *, bound: str = "constant", switching: str = "sat", quick: bool = False):
+def run_robust(force: float, *, bound: str = "constant", switching: str = "sat", quick: bool = False, plant_variant: str = "true"):
     """Sliding robust control on the shared trajectory under ``force`` [N] along each
     end-effector axis.
 
@@ -89,6 +89,8 @@ def run_robust(force: float, *, bound: str = "constant", switching: str = "sat",
         force: Force per end-effector axis, in [N].
         bound: ``"constant"`` or ``"varying"`` F (designed for :data:`D_MAX`).
         switching: ``"sat"`` or ``"sign"``.
+        plant_variant: ``"true"`` (the study's plant) or ``"planar"`` (the controller's model:
+            the matched case the theory's guarantee is about).
         quick: Run only the first 2 s of the same trajectory (tests).
 
     Returns:
@@ -96,7 +98,7 @@ def run_robust(force: float, *, bound: str = "constant", switching: str = "sat",
     """
     duration = 2.0 if quick else 10.0
     reference = report_joint_trajectory()
-    plant, model = load_puma("true"), load_puma("planar")
+    plant, model = load_puma(plant_variant), load_puma("planar")
     values = constant_bound()[0] if bound == "constant" else EndEffectorForceBound(model, D_MAX)
     controller = SlidingRobust(model, reference, values, lam=LAM, eta=ETA, switching=switching)
     q0 = reference.evaluate(0.0).position
@@ -158,9 +160,9 @@ def _layer_note(metrics: dict[str, float], what: str, prefix: str = "") -> str:
 
 
 def _robust_study(
-    name: str, force: float, bound: str, quick: bool, figure_numbers: tuple[str, ...], title: str
+    name: str, force: float, bound: str, quick: bool, figure_numbers: tuple[str, ...], title: str, plant_variant: str = "true"
 ) -> tuple[ScenarioRun, dict]:
-    result, plant, wall = run_robust(force, bound=bound, quick=quick)
+    result, plant, wall = run_robust(force, bound=bound, quick=quick, plant_variant=plant_variant)
     metrics = joint_tracking_metrics(result, plant)
     metrics.update(layer_metrics(result.t, result.telemetry["s"], result.telemetry["phi"]))
     values = constant_bound()[0]
@@ -169,7 +171,8 @@ def _robust_study(
         metrics[f"constant_bound_joint{j}_rad_per_s2"] = float(value)
         metrics[f"peak_disturbance_over_bound_joint{j}_ratio"] = float(peak[j - 1] / value)
     notes = [_layer_note(metrics, f"{bound} F, {force:g} N per end-effector axis")]
-    stem_joints, stem_layer = (f"{number}_{name.replace('-', '_')}" for number in figure_numbers[:2])
+    base = name.replace("-", "_")
+    stem_joints, stem_layer = (f"{number}_{base}" if number else base for number in figure_numbers[:2])
 
     def figures(run: ScenarioRun):
         main = run.results["main"]
@@ -313,6 +316,18 @@ def robust_constant_150(quick: bool = False) -> ScenarioRun:
 
 
 @scenario(
+    "robust-matched-150",
+    "sliding robust, constant F, 150 N, planar plant = model: the boundary-layer guarantee of the theory",
+)
+def robust_matched_150(quick: bool = False) -> ScenarioRun:
+    run, _ = _robust_study(
+        "robust-matched-150", 150.0, "constant", quick, ("", ""), "Sliding robust, matched models, 150 N", "planar"
+    )
+    run.notes.append("matched models and |d| <= d_max: the theory guarantees that s never leaves the layer once inside")
+    return run
+
+
+@scenario(
     "robust-varying-150",
     "sliding robust, state-varying F, 150 N per end-effector axis, and Table 2 (report Figs. 18-20)",
 )
@@ -341,6 +356,11 @@ def robust_varying_150(quick: bool = False) -> ScenarioRun:
             )
         )
     run.metrics["table2_relative_difference_max_ratio"] = difference
+    main = run.results["main"]
+    after_reach = main.t >= run.metrics["reach_time_joint3_s"]
+    phi3, s3 = main.telemetry["phi"][after_reach, 2], np.abs(main.telemetry["s"][after_reach, 2])
+    # Report Fig. 20: at moments joint 3's layer is an order of magnitude wider than |s3|.
+    run.metrics["phi_over_s_above_10_joint3_percent"] = float(100.0 * np.mean(phi3 > 10.0 * s3))
     thinner = ", ".join(f"{run.metrics[f'phi_reduction_joint{j}_percent']:.0f}%" for j in (1, 2, 3))
     run.notes.append(
         f"Table 2: RMS |s| with state-varying F equals constant F's to {difference:.1e} (relative), unlike the "
