@@ -1,0 +1,242 @@
+"""Pieces the task-space controllers share: the task state of one update, reference and force
+checks, desired-force profiles, and position inverse kinematics for analysis.
+
+Task: the position ``p`` of a frame's origin (default: the model's end-effector frame, the
+PUMA's tool flange ``"ee"``), in world axes, in [m]. The task-space dynamics come from
+:func:`~puma_control.controllers.task_space.task_space_dynamics`:
+
+    Hp p'' + Cp p' + Gp = F + f_ext,      tau = J^T F,
+
+with ``f_ext`` the force the environment applies to the end-effector (world axes, [N]). A force
+sensor at the tool reads ``f_contact = -f_ext`` (the force the tool applies to the
+environment), and desired forces are given the same way: a positive desired normal force
+pushes into the wall.
+
+Singularities: near one (smallest singular value of the position Jacobian below
+``singular_threshold``) ``task_space_dynamics`` damps its inverse and says so; every
+task-space controller reports it in its telemetry as ``singular`` (1.0 or 0.0) next to
+``min_singular_value`` [m/rad], and returns finite torques.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from puma_control.controllers.base import Measurement
+from puma_control.controllers.task_space import TaskSpaceDynamics, task_space_dynamics
+from puma_control.environment.profiles import ProfileLike, as_profile
+from puma_control.errors import InvalidInputError, ModelError
+from puma_control.model.pinocchio_model import unchecked
+from puma_control.model.protocol import RobotModel
+from puma_control.validation import as_positive_scalar, as_vector
+
+TASK_DIM = 3
+"""Task coordinates: the frame origin's position in world axes."""
+
+
+def as_task_reference(reference: object, name: str = "reference"):
+    """Check that ``reference`` is a task-space trajectory of 3 components (positions in [m],
+    world axes): an object with ``evaluate(t)`` and ``dim == 3``."""
+    if not callable(getattr(reference, "evaluate", None)):
+        raise InvalidInputError(
+            f"{name} must be a trajectory with evaluate(t) (see puma_control.trajectories), "
+            f"got {type(reference).__name__}"
+        )
+    dim = getattr(reference, "dim", None)
+    if dim != TASK_DIM:
+        raise InvalidInputError(
+            f"{name} must be a task-space position trajectory of {TASK_DIM} components (world axes, [m]), got dim={dim}"
+        )
+    return reference
+
+
+def force_reference(desired_force: ProfileLike, direction: object = None) -> Callable[[float], np.ndarray]:
+    """A desired contact force as a function ``t -> f_d(t)``, world axes, in [N], shape (3,).
+
+    ``f_d`` is the force the tool should apply to the environment (a positive normal force
+    pushes into the wall), the same sign as the force sensor's reading.
+
+    Args:
+        desired_force: Either a scalar (a number, a scalar profile such as
+            ``Steps([2, 6, 10], [25, 15, 0])``, or a callable of ``t`` in [s] returning a
+            number) together with ``direction``; or a (3,) force (a constant, a vector profile,
+            or a callable returning (3,)), world axes, in [N].
+        direction: For a scalar ``desired_force``: the direction the tool pushes, world axes,
+            (3,), any non-zero length (normalised here); into the wall, i.e. minus the wall's
+            outward normal. Must be ``None`` for a vector ``desired_force``.
+
+    Raises:
+        InvalidInputError: A scalar force without a direction, a vector force with one, a
+            zero direction, or values of the wrong shape.
+    """
+    profile = as_profile(desired_force, "desired_force", shapes=((), (3,)))
+    shape = getattr(profile, "shape", None)
+    if shape is None:  # a plain callable: look at one value
+        shape = np.shape(profile(0.0))
+        if shape not in ((), (3,)):
+            raise InvalidInputError(f"desired_force must return a number or a (3,) force in [N], got shape {shape}")
+    if shape == ():
+        if direction is None:
+            raise InvalidInputError(
+                "a scalar desired_force needs direction=: the world-axes direction the tool pushes (into the wall)"
+            )
+        axis = as_vector(direction, 3, "direction")
+        length = float(np.linalg.norm(axis))
+        if length < 1e-12:
+            raise InvalidInputError(f"direction must be a non-zero vector, got {axis}")
+        axis = axis / length
+        return lambda t: float(profile(t)) * axis  # type: ignore[arg-type]
+    if direction is not None:
+        raise InvalidInputError("direction= is only for a scalar desired_force; a (3,) force already has one")
+    return lambda t: np.asarray(profile(t), dtype=np.float64)
+
+
+def measured_contact_force(measurement: Measurement, controller: str) -> np.ndarray:
+    """The force sensor's reading (the force the tool applies to the environment, world axes,
+    [N], (3,)); raises InvalidInputError naming ``controller`` if the setup has no sensor."""
+    force = measurement.contact_force
+    if force is None:
+        raise InvalidInputError(
+            f"{controller} needs the measured contact force (Measurement.contact_force); "
+            "simulate it with an environment (Simulator(..., environment=[wall]))"
+        )
+    return force
+
+
+class TaskState:
+    """The task-space quantities of one update: position, velocity and dynamics.
+
+    Attributes:
+        position: Frame origin ``p``, world axes, in [m], shape (3,).
+        velocity: ``p' = J v``, in [m/s], shape (3,).
+        dynamics: :class:`~puma_control.controllers.task_space.TaskSpaceDynamics` (Hp, Cp p',
+            Gp, J, ``damped`` flag).
+    """
+
+    __slots__ = ("dynamics", "position", "velocity")
+
+    def __init__(self, position: np.ndarray, dynamics: TaskSpaceDynamics) -> None:
+        self.position = position
+        self.dynamics = dynamics
+        self.velocity = dynamics.velocity
+
+
+class TaskSpaceBase:
+    """What the task-space controllers share: the model (with unchecked inner-loop calls),
+    the frame, the singularity handling and its telemetry.
+
+    Args:
+        model: The controller's robot model (may differ from the plant); ``nv >= 3``. For a
+            redundant arm (``nv > 3``) the position task leaves the self-motion uncontrolled.
+        frame: Task frame (default: the model's end-effector frame).
+        singular_threshold: Smallest singular value of the position Jacobian, in [m/rad],
+            below which the task-space inverse is damped.
+        singular_damping: Dimensionless damping factor at the singularity itself, > 0 (so the
+            inverse stays finite at the singularity).
+    """
+
+    def __init__(
+        self,
+        model: RobotModel,
+        frame: str | None = None,
+        singular_threshold: float = 1e-2,
+        singular_damping: float = 0.1,
+    ) -> None:
+        if model.nv < TASK_DIM:
+            raise InvalidInputError(f"a position task needs at least {TASK_DIM} joints, the model has {model.nv}")
+        self.model = model
+        self._model = unchecked(model)  # the simulator's measurements come checked
+        self.frame = model.ee_frame if frame is None else frame
+        model.frame_jacobian(np.zeros(model.nq), self.frame)  # unknown frame: UnknownNameError now, not mid-run
+        self.singular_threshold = as_positive_scalar(singular_threshold, "singular_threshold")
+        self.singular_damping = as_positive_scalar(singular_damping, "singular_damping")
+        self._singular = 0.0
+        self._sigma_min = np.nan
+
+    def _task_state(self, q: np.ndarray, v: np.ndarray) -> TaskState:
+        model = self._model
+        dynamics = task_space_dynamics(
+            model, q, v, self.frame, singular_threshold=self.singular_threshold, damping=self.singular_damping
+        )
+        self._singular = 1.0 if dynamics.damped else 0.0
+        self._sigma_min = dynamics.min_singular_value
+        return TaskState(model.frame_position(q, self.frame), dynamics)
+
+    def _singularity_telemetry(self) -> dict[str, object]:
+        return {"singular": self._singular, "min_singular_value": self._sigma_min}
+
+    def _describe(self, name: str, **gains: np.ndarray) -> dict[str, object]:
+        out: dict[str, object] = {"controller": name, "model": self.model.name, "frame": self.frame}
+        out.update({key: np.asarray(value).tolist() for key, value in gains.items()})
+        out["singular_threshold"] = self.singular_threshold
+        return out
+
+
+def position_inverse_kinematics(
+    model: RobotModel,
+    target: object,
+    q_guess: object,
+    frame: str | None = None,
+    *,
+    tolerance: float = 1e-10,
+    max_iterations: int = 100,
+) -> np.ndarray:
+    """Joint positions that put ``frame``'s origin at ``target`` (damped Newton steps).
+
+    Iterates ``q <- q + J^T (J J^T + lambda^2 I)^-1 (target - p(q))`` on the position rows of
+    the frame Jacobian, with a small ``lambda`` that only matters near a singularity. For a
+    3-DOF arm the solution is the one of the posture branch ``q_guess`` lies on.
+
+    Args:
+        model: Robot model.
+        target: Desired frame origin, world axes, in [m], shape (3,).
+        q_guess: Start of the iteration, in [rad], shape (nq,).
+        frame: Frame (default: the model's end-effector frame).
+        tolerance: Position error, in [m], at which to stop.
+        max_iterations: Newton steps before giving up.
+
+    Raises:
+        ModelError: No convergence (the target is out of reach, or a singularity is in the way).
+    """
+    goal = as_vector(target, 3, "target")
+    q = as_vector(q_guess, model.nq, "q_guess").copy()
+    damping = 1e-6
+    for _ in range(max_iterations):
+        error = goal - model.frame_position(q, frame)
+        if float(np.linalg.norm(error)) <= tolerance:
+            return q
+        jacobian = model.frame_jacobian(q, frame)[:3]
+        q = q + jacobian.T @ np.linalg.solve(jacobian @ jacobian.T + damping * np.eye(3), error)
+    raise ModelError(
+        f"inverse kinematics did not reach {goal.tolist()} within {tolerance} m in {max_iterations} steps "
+        f"(remaining error {np.linalg.norm(error):.3g} m); the point may be out of reach or at a singularity"
+    )
+
+
+def joint_path(model: RobotModel, positions: object, q_start: object, frame: str | None = None) -> np.ndarray:
+    """Joint positions along a path of frame positions, each solution warm-started from the
+    previous one (so the arm stays on ``q_start``'s posture branch).
+
+    Args:
+        model: Robot model.
+        positions: Frame origins, world axes, in [m], shape (N, 3).
+        q_start: Joint positions near the first point, in [rad], shape (nq,).
+        frame: Frame (default: the model's end-effector frame).
+
+    Returns:
+        Joint positions, in [rad], shape (N, nq).
+    """
+    path = np.asarray(positions, dtype=np.float64)
+    if path.ndim != 2 or path.shape[1] != 3:
+        raise InvalidInputError(f"positions must have shape (N, 3), got {path.shape}")
+    out = np.empty((path.shape[0], model.nq))
+    q = as_vector(q_start, model.nq, "q_start")
+    previous = None
+    for k, point in enumerate(path):
+        if previous is None or not np.array_equal(point, previous):
+            q = position_inverse_kinematics(model, point, q, frame)
+        out[k] = q
+        previous = point
+    return out
