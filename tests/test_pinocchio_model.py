@@ -182,3 +182,12 @@ def test_unchecked_twin_gives_the_same_numbers(model):
     for q, v, a in _states(model)[:3]:
         np.testing.assert_array_equal(fast.inverse_dynamics(q, v, a), model.inverse_dynamics(q, v, a))
         np.testing.assert_array_equal(fast.frame_jacobian(q), model.frame_jacobian(q))
+
+
+def test_pose_and_jacobian_in_one_pass_match_the_separate_calls(model):
+    from puma_control.model.pinocchio_model import frame_pose_and_jacobian
+
+    for q, _, _ in _states(model)[:3]:
+        pose, jacobian = frame_pose_and_jacobian(model, q)
+        np.testing.assert_array_equal(pose, model.frame_pose(q))
+        np.testing.assert_array_equal(jacobian, model.frame_jacobian(q))

@@ -102,8 +102,7 @@ def task_space_dynamics(
     coriolis = model.nonlinear_effects(q, v) - gravity
 
     sigma_min = float(np.linalg.svd(jacobian, compute_uv=False)[-1])
-    cholesky = np.linalg.cholesky(mass)
-    h_inv_jt = np.linalg.solve(cholesky.T, np.linalg.solve(cholesky, jacobian.T))  # H^-1 J^T
+    h_inv_jt = np.linalg.solve(mass, jacobian.T)  # H^-1 J^T
     mobility = jacobian @ h_inv_jt  # J H^-1 J^T
     damped = sigma_min < singular_threshold
     if damped:

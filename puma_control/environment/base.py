@@ -14,17 +14,16 @@ simulator integrates together with the robot's ``(q, v)``.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 
 from puma_control.errors import InvalidInputError
 
 
-@dataclass(frozen=True)
-class EndEffectorState:
-    """Kinematic state of the end-effector frame, world axes.
+class EndEffectorState(NamedTuple):
+    """Kinematic state of the end-effector frame, world axes (a NamedTuple: built several
+    times per integration step, so it must be cheap).
 
     Attributes:
         position: Origin of the frame, in [m], shape (3,).

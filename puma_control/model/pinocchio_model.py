@@ -31,6 +31,15 @@ def unchecked(model):  # -> RobotModel
     return make() if make is not None else model
 
 
+def frame_pose_and_jacobian(model, q: np.ndarray, frame: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """``(frame_pose, frame_jacobian)`` of any :class:`RobotModel`, in one kinematics pass
+    where the model offers it (:meth:`PinocchioModel.frame_pose_and_jacobian`)."""
+    both = getattr(model, "frame_pose_and_jacobian", None)
+    if both is not None:
+        return both(q, frame)
+    return model.frame_pose(q, frame), model.frame_jacobian(q, frame)
+
+
 def _inertia_from_parameters(parameters: np.ndarray) -> pin.Inertia:
     """``pin.Inertia`` from 10 dynamic parameters, also for a massless body (PUMA link 1),
     where Pinocchio's ``FromDynamicParameters`` would divide by the zero mass."""
@@ -83,6 +92,7 @@ class PinocchioModel:
         self.named_configurations: dict[str, np.ndarray] = {
             key: as_vector(value, model.nq, f"named configuration {key!r}") for key, value in (named_configurations or {}).items()
         }
+        self._lower = np.tril_indices(model.nv, -1)
         self.check_inputs = check_inputs
         if not check_inputs:  # trusted callers (the simulator's inner loop) skip the checks
             self._q = self._v = _trusted  # type: ignore[method-assign]
@@ -238,8 +248,9 @@ class PinocchioModel:
     # ----------------------------------------------------------------------------- dynamics
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
-        upper = pin.crba(self._model, self._data, self._q(q))
-        return np.triu(upper) + np.triu(upper, 1).T  # crba fills only the upper triangle
+        mass = pin.crba(self._model, self._data, self._q(q))
+        mass[self._lower] = mass.T[self._lower]  # crba fills only the upper triangle
+        return mass
 
     def coriolis_matrix(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         return pin.computeCoriolisMatrix(self._model, self._data, self._q(q), self._v(v))
@@ -294,6 +305,12 @@ class PinocchioModel:
     def frame_jacobian(self, q: np.ndarray, frame: str | None = None) -> np.ndarray:
         frame_id = self._frame_id(frame)
         return pin.computeFrameJacobian(self._model, self._data, self._q(q), frame_id, _LWA)
+
+    def frame_pose_and_jacobian(self, q: np.ndarray, frame: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`frame_pose` and :meth:`frame_jacobian` from one kinematics pass."""
+        frame_id = self._frame_id(frame)
+        jacobian = pin.computeFrameJacobian(self._model, self._data, self._q(q), frame_id, _LWA)
+        return self._data.oMf[frame_id].homogeneous, jacobian  # the call updated oMf[frame_id]
 
     def frame_jacobian_dot_v(self, q: np.ndarray, v: np.ndarray, frame: str | None = None) -> np.ndarray:
         frame_id = self._frame_id(frame)

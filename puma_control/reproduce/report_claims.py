@@ -172,7 +172,150 @@ SLIDING_CLAIMS = [
           "robust path closer", _robust_path_better),
 ]
 
-REPORT_CLAIMS: list[Claim] = [*CT_CLAIMS, *SLIDING_CLAIMS]
+def _displacement_planar(m: Metrics) -> Verdict:
+    d = m("impedance-wall", "displacement_along_push_planar_mm")
+    return Verdict(f"{d:.2f} mm", "|d - F/K| < 1 mm, F/K = 200 mm", abs(d - 200.0) < 1.0)
+
+
+def _displacement_true(m: Metrics) -> Verdict:
+    d = m("impedance-wall", "displacement_along_push_true_mm")
+    return Verdict(f"{d:.2f} mm", "short of 200 mm by more than 1 mm (report: 3.5 mm)", 200.0 - d > 1.0)
+
+
+def _payload_sag(m: Metrics) -> Verdict:
+    sag, expected = m("impedance-wall", "z_displacement_payload_mm"), m("impedance-wall", "z_sag_expected_payload_mm")
+    x = m("impedance-wall", "displacement_along_push_payload_mm")
+    return Verdict(f"x {x:.2f} mm, z {sag:.2f} mm (m g / K_zz = {expected:.2f} mm)", "|z - m g/K_zz| < 0.5 mm", abs(sag - expected) < 0.5)
+
+
+def _prediction(m: Metrics) -> Verdict:
+    hp, zeta, overshoot = m("impedance-step", "hp_xx_start_kg"), m("impedance-step", "damping_ratio_scalar"), m("impedance-step", "overshoot_scalar_prediction_percent")
+    return Verdict(f"Hp_xx {hp:.2f} kg, zeta {zeta:.4f}, predicted overshoot {overshoot:.2f} %", "|zeta - 0.6829| < 0.005 at Hp_xx = 13.42 kg", abs(zeta - 0.6829) < 0.005)
+
+
+def _overshoot_planar(m: Metrics) -> Verdict:
+    simulated, predicted = m("impedance-step", "overshoot_planar_20N_percent"), m("impedance-step", "overshoot_scalar_prediction_percent")
+    return Verdict(f"{simulated:.2f} % simulated vs {predicted:.2f} % predicted", "within 1 percentage point of the prediction", abs(simulated - predicted) < 1.0)
+
+
+def _overshoot_true(m: Metrics) -> Verdict:
+    true, planar = m("impedance-step", "overshoot_true_20N_percent"), m("impedance-step", "overshoot_planar_20N_percent")
+    return Verdict(f"true {true:.2f} % vs planar {planar:.2f} %", "true exceeds planar by more than 1 percentage point", true > planar + 1.0)
+
+
+def _linear_closed_loop(m: Metrics) -> Verdict:
+    simulated, linear = m("impedance-step", "overshoot_linear_check_pose_planar_2N_percent"), m("impedance-step", "overshoot_linear_coupled_check_pose_percent")
+    return Verdict(f"{simulated:.3f} % simulated vs {linear:.3f} % linear", "within 0.5 percentage point (2 N step, Hp flat along x)", abs(simulated - linear) < 0.5)
+
+
+def _settling(m: Metrics) -> Verdict:
+    times = [m("parallel-force", f"true_settling_time_step{j}_s") for j in JOINTS]
+    return Verdict(f"settling (2 % band) {_fmt(times)} s", "every step between 2 and 3 s", all(2.0 <= t <= 3.0 for t in times))
+
+
+def _zero_force_error(m: Metrics) -> Verdict:
+    errors = [m("parallel-force", f"true_force_error_end_step{j}_N") for j in JOINTS]
+    return Verdict(f"force error at the end of each step {_fmt(errors, 2)} N", "|error| < 0.1 N: measured contact force = desired", max(abs(e) for e in errors) < 0.1)
+
+
+def _force_priority(m: Metrics) -> Verdict:
+    gap, inside = m("parallel-force", "true_flange_gap_to_wall_end_mm"), m("parallel-force", "true_reference_inside_wall_end_mm")
+    deviation = [m("parallel-force", f"true_joint_deviation_end_step{j}_rad") for j in JOINTS]
+    return Verdict(
+        f"flange {gap:.1f} mm off the wall, reference {inside:.1f} mm inside; joint deviation at step ends {_fmt(deviation)} rad",
+        "flange off the wall and the last deviation the largest",
+        gap > 0 and inside > 0 and deviation[2] == max(deviation),
+    )
+
+
+def _filter_offset(m: Metrics) -> Verdict:
+    offset = m("parallel-force", "true_filter_position_end_step2_mm")
+    return Verdict(f"filter position at the end of the 2nd step {offset:.2f} mm", "|p_f| > 0.1 mm while its rates vanish", abs(offset) > 0.1)
+
+
+def _heavy_oscillation(m: Metrics) -> Verdict:
+    damped, undamped = m("hybrid-force", "true_kdf0_force_peak_to_peak_N"), m("hybrid-force", "true_kdf0_undamped_ground_force_peak_to_peak_N")
+    return Verdict(f"peak-to-peak force 0.25-1.25 s after contact: {damped:.2f} N (wall with ground damper), {undamped:.2f} N (without)", "> 2 N (8 % of the 25 N target)", damped > 2.0)
+
+
+def _damping_helps(m: Metrics) -> Verdict:
+    values = [m("hybrid-force", f"true_kdf{k}_force_peak_to_peak_N") for k in (0, 100, 1000)]
+    return Verdict(f"peak-to-peak for K_df = 0, 100, 1000: {_fmt(values)} N", "decreasing with K_df", values[0] > values[1] > values[2])
+
+
+def _engages_once(m: Metrics) -> Verdict:
+    first, engaged, count = (m("hybrid-force", f"true_kdf0_{key}") for key in ("first_contact_s", "engaged_s", "engagements_count"))
+    return Verdict(f"contact at {first:.3f} s, force control from {engaged:.3f} s, {count:.0f} engagement(s)", "engaged at contact, once", engaged >= first and count == 1)
+
+
+def _steady_state_error(m: Metrics) -> Verdict:
+    errors = [m("hybrid-force", f"true_kdf{k}_steady_state_force_error_N") for k in (100, 1000)]
+    return Verdict(f"{_fmt(errors, 2)} N for K_df = 100, 1000", "non-zero: |error| > 0.05 N", min(abs(e) for e in errors) > 0.05)
+
+
+def _kdf_threshold(m: Metrics) -> Verdict:
+    threshold, linear = m("hybrid-kdf-sweep", "kdf_threshold_true_1ms_Ns_per_m"), m("hybrid-kdf-sweep", "kdf_threshold_linear_model_1ms_Ns_per_m")
+    return Verdict(f"{threshold:.0f} N s/m (linear sampled model {linear:.0f})", "between 1000 and 2000 N s/m", 1000.0 <= threshold <= 2000.0)
+
+
+def _out_of_phase(m: Metrics) -> Verdict:
+    phase = m("hybrid-force", "true_kdf0_undamped_ground_force_z_error_phase_deg")
+    return Verdict(f"z error vs force error: {phase:.0f} deg", "|phase| > 150 deg", abs(phase) > 150.0)
+
+
+def _hybrid_faster(m: Metrics) -> Verdict:
+    hybrid, parallel = m("hybrid-force", "true_kdf100_force_settling_time_s"), m("parallel-force", "true_settling_time_step1_s")
+    return Verdict(f"hybrid (K_df = 100) settles in {hybrid:.2f} s, parallel in {parallel:.2f} s", "hybrid faster", hybrid < parallel)
+
+
+TASK_SPACE_CLAIMS = [
+    Claim("C18", "Fig. 26", "Impedance control, planar plant: the 20 N wall displaces the flange by F/K = 200 mm",
+          "200 mm", _displacement_planar, guaranteed=True),
+    Claim("C19", "Fig. 25", "Impedance control, true plant: the displacement falls short of 200 mm",
+          "196.5 mm", _displacement_true,
+          deviation="at rest only static terms act, and the planar and true PUMA have identical gravity torques: exactly F/K"),
+    Claim("C20", "(added)", "An unknown 2 kg payload at the flange sags the flange by m g / K_zz",
+          "-", _payload_sag),
+    Claim("C21", "Fig. 27", "The second-order prediction from Hp_xx(q0) = 13.42 kg: zeta = 0.6829, overshoot 5.13 %",
+          "zeta 0.6829, 5.13 %", _prediction),
+    Claim("C22", "Fig. 27", "Planar plant, 20 N step: the overshoot is close to the prediction",
+          "4.98 %", _overshoot_planar,
+          deviation="Hp_xx falls from 13.4 to 8.9 kg along the 0.2 m path at our start pose: the local damping ratio rises to 0.84"),
+    Claim("C23", "Fig. 27", "True plant, 20 N step: a larger overshoot than the planar plant's",
+          "9.48 %", _overshoot_true,
+          deviation="our two variants differ only in the lateral (joint-1) inertia; a step along x at q1 = 0 barely moves joint 1"),
+    Claim("C24", "(theory)", "Matched models, small step where Hp is flat: the closed loop is Hp p'' + D p' + K p = f",
+          "the impedance the controller promises", _linear_closed_loop, guaranteed=True),
+    Claim("C25", "Fig. 30", "Parallel control: force settling just over 2 s for every transient",
+          "just over 2 s", _settling,
+          deviation="for a stiff environment the filter decays at K_V/(2 K_A) = 95/40 1/s, which settles in about 1.7 s; the report's wall was softer"),
+    Claim("C26", "Fig. 30", "Parallel control drives the force error to zero (integral action of the filter); the measured force equals the desired one",
+          "zero steady-state error", _zero_force_error, guaranteed=True),
+    Claim("C27", "Fig. 31", "Force has priority: after the force reference drops to 0 the flange leaves the wall although the position reference lies inside it; joint errors are largest then",
+          "largest joint error after 10 s", _force_priority),
+    Claim("C28", "Fig. 32", "The filter's acceleration and velocity vanish while its position stays at a non-zero correction",
+          "non-zero position offset", _filter_offset),
+    Claim("C29", "Fig. 35", "Hybrid control without force damping oscillates heavily",
+          "heavy oscillation", _heavy_oscillation,
+          deviation="the wall's ground damper damps the flange-wall mode; without it the oscillation is heavy (see ours)"),
+    Claim("C30", "Fig. 36", "The z-position and x-force errors are nearly 180 degrees out of phase",
+          "~180 deg", _out_of_phase,
+          deviation="z answers the coupled force command through its own PD loop, whose natural frequency is close to the oscillation's: about a quarter period of lag"),
+    Claim("C31", "Fig. 37", "Force damping reduces the oscillation, K_df = 1000 more than 100",
+          "better with larger K_df", _damping_helps),
+    Claim("C32", "Hybrid", "Force control engages only once in contact",
+          "engaged in contact only", _engages_once, guaranteed=True),
+    Claim("C33", "Hybrid", "Without an integral term the hybrid force error is not driven to zero",
+          "0.1215 N / 0.2363 N", _steady_state_error,
+          deviation="Gp is exact here (the variants share their gravity torques), so u_f = f at rest gives f = f_d; an unmodelled normal force F_u leaves F_u/(1+K_f)"),
+    Claim("C34", "Hybrid", "K_df can be raised to about 1400 before the oscillation grows unbounded",
+          "~1400", _kdf_threshold,
+          deviation="the continuous loop is stable for any K_df; the limit is the sampled velocity feedback (about 2 m_x/T at 1 kHz)"),
+    Claim("C35", "Conclusion", "Hybrid control responds faster than parallel control",
+          "faster, with overshoot", _hybrid_faster),
+]
+
+REPORT_CLAIMS: list[Claim] = [*CT_CLAIMS, *SLIDING_CLAIMS, *TASK_SPACE_CLAIMS]
 """Every claim, in the report's order."""
 
 

@@ -27,6 +27,11 @@ STUDIES = (
     "robust-varying-150",
     "ct-disturbed-150",
     "robust-sign-150",
+    "impedance-wall",
+    "impedance-step",
+    "parallel-force",
+    "hybrid-force",
+    "hybrid-kdf-sweep",
 )
 """The scenarios the reproduction runs, in the report's order."""
 

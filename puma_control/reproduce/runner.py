@@ -16,6 +16,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 
+EXPECTED_SECONDS = {"hybrid-kdf-sweep": 18.0, "hybrid-force": 9.0, "impedance-wall": 8.0, "parallel-force": 6.0, "impedance-step": 6.0, "robust-varying-150": 5.5}
+"""Rough single-core run times of the longest studies, in [s], to schedule them first."""
+
+
 @dataclass
 class StudyOutcome:
     """What one scenario produced.
@@ -92,7 +96,9 @@ def run_studies(
             report(progress_line(len(outcomes), len(names), outcomes[name]))
     else:
         with ProcessPoolExecutor(max_workers=jobs) as pool:
-            futures = {pool.submit(run_study, name, quick, str(out_dir)): name for name in names}
+            # Longest first, so that the workers finish close together.
+            ordered = sorted(names, key=lambda name: -EXPECTED_SECONDS.get(name, 1.0))
+            futures = {pool.submit(run_study, name, quick, str(out_dir)): name for name in ordered}
             for future in as_completed(futures):
                 outcome = future.result()
                 outcomes[outcome.name] = outcome

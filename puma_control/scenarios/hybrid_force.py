@@ -149,6 +149,17 @@ def decay_rate(t: np.ndarray, error: np.ndarray, start: float, end: float) -> fl
     return float(-fit[0])
 
 
+def error_phase_deg(force_error: np.ndarray, position_error: np.ndarray) -> float:
+    """Phase of ``position_error`` relative to ``force_error`` at the force error's dominant
+    frequency (uniform samples, means removed), in [deg], in (-180, 180]."""
+    if force_error.size < 8:
+        return float("nan")
+    spectrum_force = np.fft.rfft(force_error - force_error.mean())
+    spectrum_position = np.fft.rfft(position_error - position_error.mean())
+    peak = 1 + int(np.argmax(np.abs(spectrum_force[1:])))
+    return float(np.degrees(np.angle(spectrum_position[peak] / spectrum_force[peak])))
+
+
 def hybrid_metrics(result: SimulationResult, prefix: str) -> dict[str, float]:
     """Contact and engagement times, number of engagements, the force's peak-to-peak over
     0.25-1.25 s after engagement, its decay rate, settling time (2 %), the steady-state error
@@ -163,6 +174,11 @@ def hybrid_metrics(result: SimulationResult, prefix: str) -> dict[str, float]:
     outside = np.flatnonzero(np.abs(error) > 0.02 * DESIRED_FORCE)
     settled = float(t[outside[-1] + 1] - t_engage) if outside.size and outside[-1] + 1 < t.size else float("nan")
     after = t >= t_engage
+    # Report Fig. 36: phase of the z position error z_d - z against the force error f_d - f
+    # at the oscillation's dominant frequency, from 0.25 s after engagement on (180 degrees:
+    # "out of phase").
+    late = t >= t_engage + 0.25
+    phase = error_phase_deg(error[late], -result.telemetry["p_error"][late, 2])
     return {
         f"{prefix}first_contact_s": float(t[np.argmax(contact)]) if contact.any() else float("nan"),
         f"{prefix}engaged_s": t_engage,
@@ -172,6 +188,7 @@ def hybrid_metrics(result: SimulationResult, prefix: str) -> dict[str, float]:
         f"{prefix}force_settling_time_s": settled,
         f"{prefix}steady_state_force_error_N": float(np.mean(error[t >= t[-1] - 0.5])),
         f"{prefix}z_position_error_peak_mm": float(1e3 * np.abs(result.telemetry["p_error"][after, 2]).max()),
+        f"{prefix}force_z_error_phase_deg": phase,
     }
 
 
@@ -304,7 +321,12 @@ def hybrid_force(quick: bool = False) -> ScenarioRun:
         metrics[f"linear_model_decay_rate_kdf{kdf:g}_undamped_ground_per_s"] = normal_loop_decay_rate(
             mass, GAINS["kf"], kdf, undamped
         )
+    a, b, gain = normal_loop_matrices(mass, GAINS["kf"], 0.0, wall)
+    eigenvalues = np.linalg.eigvals(a + np.outer(b, gain))
+    oscillatory = eigenvalues[np.abs(eigenvalues.imag) > 1e-9]
+    metrics["linear_model_slowest_mode_kdf0_rad_per_s"] = float(np.abs(oscillatory[np.argmax(oscillatory.real)].imag))
     m = metrics
+    kf = float(np.atleast_1d(GAINS["kf"]).ravel()[0])
 
     def listed(key: str, digits: str = ".2f") -> str:
         return ", ".join(format(m[key.format(k=f"{k:g}")], digits) for k in KDF_VALUES)
@@ -320,13 +342,14 @@ def hybrid_force(quick: bool = False) -> ScenarioRun:
         "force damping reduces the oscillation: peak-to-peak force 0.25-1.25 s after contact for K_df = 0, 100, "
         f"1000: {listed('true_kdf{k}_force_peak_to_peak_N')} N; decay rate measured (linear two-mass model): "
         f"{rates} 1/s",
-        f"the oscillation is the flange (apparent mass {mass:.1f} kg) and the 1 kg wall on its ground spring, "
-        "stiffened by the force feedback (1 + K_f = 31): a 26 rad/s mode damped only by the wall's ground damper "
-        "(10 N s/m; the contact damper acts on a faster mode); without that damper it barely decays, the report's "
-        "'heavy oscillation' (Fig. 35): peak-to-peak "
+        f"the oscillation is the flange (apparent mass {mass:.1f} kg) and the {wall.mass:g} kg wall on its ground "
+        f"spring, stiffened by the force feedback (1 + K_f = {1 + kf:g}): a "
+        f"{m['linear_model_slowest_mode_kdf0_rad_per_s']:.0f} rad/s mode (linear model) damped only by the wall's "
+        f"ground damper ({wall.ground_damping:g} N s/m; the contact damper acts on a faster mode); without that "
+        "damper it barely decays, the report's 'heavy oscillation' (Fig. 35): peak-to-peak "
         f"{listed('true_kdf{k}_undamped_ground_force_peak_to_peak_N')} N for K_df = 0, 100, 1000",
         "the z position error swings against the force error (Fig. 36): u_f is a force added without Hp, so "
-        "(Hp^-1)_zx turns the force loop's ~750 N impact command into z acceleration (Hp's x-z coupling grows as the "
+        "(Hp^-1)_zx turns the force loop's impact command (K_f times the impact force) into z acceleration (Hp's x-z coupling grows as the "
         f"flange moves out), which the z motion loop fights: peak z error {m['true_kdf0_z_position_error_peak_mm']:.1f}"
         " mm",
         "steady-state force error (mean over the last 0.5 s) for K_df = 0, 100, 1000: "
@@ -335,7 +358,8 @@ def hybrid_force(quick: bool = False) -> ScenarioRun:
         "0.2363 N at 1000)",
         "at rest u_f = f, i.e. f_d + K_f (f_d - f) = f, so f = f_d whenever the model's static terms are right, and "
         "here Gp is exact (the two PUMA variants share their gravity torques); an unmodelled static normal force F_u "
-        "leaves F_u / (1 + K_f) (0.12 N needs 3.8 N, e.g. a gravity-model error), which the optional integral term "
+        f"leaves F_u / (1 + K_f) (the report's {REPORT_VALUES['steady_state_error_kdf100_N']:g} N needs "
+        f"{REPORT_VALUES['steady_state_error_kdf100_N'] * (1 + kf):.1f} N, e.g. a gravity-model error), which the optional integral term "
         "K_i removes; a mean over a window that still oscillates is not zero either (the undamped wall at K_df = 0)",
         "sign check: f is the force the tool applies to the wall and f_d = +25 N pushes into it, so K_f (f_d - f) "
         "is negative feedback on the contact force; read with the report's f as the force on the flange (-f) it "
@@ -455,18 +479,22 @@ def hybrid_kdf_sweep(quick: bool = False) -> ScenarioRun:
         bracket, ratio, duration = (5e3, 6e4), 1.1, 2.5
     else:
         cases = {"true_1ms": ("true", DT), "planar_1ms": ("planar", DT), "true_2ms": ("true", 2 * DT)}
-        bracket, ratio, duration = (1e3, 1e5), 1.02, SWEEP_DURATION
+        bracket, ratio, duration = None, 1.05, SWEEP_DURATION
     mass = contact_mass()
     wall = force_study_setup().wall()
     metrics: dict[str, float] = {"contact_apparent_mass_kg": mass}
     sweeps: dict[str, list[StabilityProbe]] = {}
     for label, (variant, period) in cases.items():
-        threshold, probes = find_kdf_threshold(variant, *bracket, ratio=ratio, control_period=period, duration=duration)
+        # Full runs search a factor 2 either side of the linear model's threshold; both ends
+        # are simulated, so a wrong guess shows as NaN rather than a wrong threshold.
+        linear = normal_loop_threshold(mass, GAINS["kf"], wall, period)
+        low, high = bracket if bracket is not None else (0.5 * linear, 2.0 * linear)
+        threshold, probes = find_kdf_threshold(variant, low, high, ratio=ratio, control_period=period, duration=duration)
         sweeps[label] = probes
         metrics[f"kdf_threshold_{label}_Ns_per_m"] = threshold
         metrics[f"sweep_runs_{label}_count"] = float(len(probes))
         ms = f"{1e3 * period:g}ms"
-        metrics[f"kdf_threshold_linear_model_{ms}_Ns_per_m"] = normal_loop_threshold(mass, GAINS["kf"], wall, period)
+        metrics[f"kdf_threshold_linear_model_{ms}_Ns_per_m"] = linear
         metrics[f"sampled_damping_limit_2m_over_T_{ms}_Ns_per_m"] = 2.0 * mass / period
     found = metrics["kdf_threshold_true_1ms_Ns_per_m"]
     m = metrics
@@ -479,8 +507,8 @@ def hybrid_kdf_sweep(quick: bool = False) -> ScenarioRun:
         f"K_df T / m_x ~ 2 (2 m_x / T = {m['sampled_damping_limit_2m_over_T_1ms_Ns_per_m']:.0f} N s/m at 1 ms), "
         "lowered by the force loop's own sampled dynamics; above it the force chatters at up to 500 Hz and the "
         "flange loses and regains contact",
-        "so the threshold is set by the control rate (the linear model gives 8.1e3 N s/m at 2 ms, and at 5 ms the "
-        "force loop with K_f = 30 is unstable for any K_df), not by the report's position/force competition; the "
+        "so the threshold is set by the control rate (full runs repeat the sweep at a 2 ms period), not by the "
+        "report's position/force competition; the "
         "report's ~1400 must come from parts of its Simulink model that we do not have (contact law, solver, "
         "velocity signal): with its gains and this wall there is no instability anywhere near 1400",
         "criterion: unstable if the run diverges or the RMS sample-to-sample force change over the last "

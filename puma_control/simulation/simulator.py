@@ -18,7 +18,7 @@ import numpy as np
 from puma_control.controllers.base import Controller, Measurement
 from puma_control.environment.base import EndEffectorState, Environment, EnvironmentElement
 from puma_control.errors import InvalidInputError, SimulationDivergedError
-from puma_control.model.pinocchio_model import unchecked
+from puma_control.model.pinocchio_model import frame_pose_and_jacobian, unchecked
 from puma_control.model.protocol import RobotModel
 from puma_control.simulation.integrators import INTEGRATORS
 from puma_control.simulation.plant_effects import PlantEffects
@@ -74,6 +74,7 @@ class Simulator:
         self.effects = (effects or PlantEffects()).checked(plant.nv)
         self.max_joint_speed = as_positive_scalar(max_joint_speed, "max_joint_speed")
         self._tau = np.zeros(plant.nv)
+        self._at_step_start: tuple = (None, None, None, None)  # (y, J, f_ext, env rate) at t_k
 
     @property
     def control_period(self) -> float:
@@ -83,8 +84,7 @@ class Simulator:
     # --------------------------------------------------------------------------- dynamics
 
     def _end_effector(self, q: np.ndarray, v: np.ndarray) -> tuple[EndEffectorState, np.ndarray]:
-        pose = self._plant.frame_pose(q)
-        jacobian = self._plant.frame_jacobian(q)
+        pose, jacobian = frame_pose_and_jacobian(self._plant, q)
         twist = jacobian @ v
         return EndEffectorState(pose[:3, 3], twist[:3], pose[:3, :3], twist[3:]), jacobian
 
@@ -96,8 +96,10 @@ class Simulator:
         if friction is not None:
             tau = tau + friction.torque(v)
         if self.environment:
-            ee, jacobian = self._end_effector(q, v)
-            wrench, _, environment_rate = self.environment.evaluate(t, ee, y[2 * n :])
+            cached_y, jacobian, wrench, environment_rate = self._at_step_start
+            if y is not cached_y:  # the first stage of a step reuses what the logging computed
+                ee, jacobian = self._end_effector(q, v)
+                wrench, _, environment_rate = self.environment.evaluate(t, ee, y[2 * n :])
             accel = self._plant.forward_dynamics(q, v, tau + jacobian.T @ wrench)
             return np.concatenate((v, accel, environment_rate))
         return np.concatenate((v, self._plant.forward_dynamics(q, v, tau)))
@@ -135,7 +137,8 @@ class Simulator:
             q, v = y[:n], y[n : 2 * n]
             ee, jacobian = self._end_effector(q, v)
             if self.environment:
-                wrench, contact, _ = self.environment.evaluate(t, ee, y[2 * n :])
+                wrench, contact, environment_rate = self.environment.evaluate(t, ee, y[2 * n :])
+                self._at_step_start = (y, jacobian, wrench, environment_rate)
                 environment_log = self.environment.log(t, ee, y[2 * n :])
             else:
                 wrench = contact = np.zeros(6)
