@@ -125,7 +125,7 @@ def test_discrete_update_integrates_over_the_control_period():
     telemetry = controller.telemetry()
     assert set(telemetry) == {"q_desired", "q_error", "s", "parameter_estimate"}
     np.testing.assert_allclose(telemetry["s"], s, atol=1e-15)
-    with pytest.raises(InvalidInputError, match="before the previous call"):
+    with pytest.raises(InvalidInputError, match="before the previous one"):
         controller.update(t - 0.1, Measurement(t - 0.1, q, v))
 
 

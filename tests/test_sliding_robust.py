@@ -103,7 +103,7 @@ def test_one_update_follows_the_equations(planar):
     np.testing.assert_allclose(telemetry["phi"], phi, rtol=1e-14)
     np.testing.assert_allclose(telemetry["k"], lam * phi, rtol=1e-12)
     np.testing.assert_allclose(telemetry["s"], s)
-    with pytest.raises(InvalidInputError, match="before the previous call"):
+    with pytest.raises(InvalidInputError, match="before the previous one"):
         controller.update(0.001, Measurement(0.001, q, v))
 
 

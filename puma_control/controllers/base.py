@@ -31,7 +31,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from puma_control.errors import GainError
+from puma_control.errors import GainError, InvalidInputError
 
 
 @dataclass(frozen=True)
@@ -97,3 +97,23 @@ def gain_matrix(value: object, size: int, name: str, *, positive_definite: bool 
             need = "positive semi-definite" if allow_zero else "positive definite"
             raise GainError(f"{name} must be {need} (smallest eigenvalue {smallest:g}); use positive gains")
     return array
+
+
+def elapsed(previous: float | None, t: float) -> float:
+    """Time since the previous update, in [s]: the period over which a controller advances its
+    internal states (the control period when the simulator calls it).
+
+    Args:
+        previous: Time of the previous update (or of ``reset``), in [s]; None if neither ran.
+        t: Time of this update, in [s].
+
+    Raises:
+        InvalidInputError: ``t`` is before ``previous`` (call ``reset`` to restart), or the
+            controller was never reset.
+    """
+    if previous is None:
+        raise InvalidInputError("the controller was not reset: call reset(t0, measurement) before update")
+    dt = float(t) - previous
+    if dt < 0.0:
+        raise InvalidInputError(f"update at t = {t} s is before the previous one at {previous} s; call reset() to restart")
+    return dt

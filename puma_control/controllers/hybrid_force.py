@@ -60,7 +60,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from puma_control.controllers.base import Measurement, gain_matrix
+from puma_control.controllers.base import Measurement, elapsed, gain_matrix
 from puma_control.controllers.task_space_control import (
     TASK_DIM,
     TaskSpaceBase,
@@ -221,9 +221,7 @@ class HybridForceMotion(TaskSpaceBase):
         """Update the contact switch (and integral) and return the joint torques, in [N m],
         shape (nv,)."""
         force = measured_contact_force(measurement, "HybridForceMotion")
-        dt = t - self._t_last
-        if dt < 0.0:
-            raise InvalidInputError(f"update at t = {t} s after t = {self._t_last} s; call reset to restart")
+        dt = elapsed(self._t_last, t)
         if self._engaged and self._integrating and dt > 0.0:
             self._integral = self._integral + dt * self._held_error
         self._t_last = t

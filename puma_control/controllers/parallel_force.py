@@ -36,7 +36,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm
 
-from puma_control.controllers.base import Measurement, gain_matrix
+from puma_control.controllers.base import Measurement, elapsed, gain_matrix
 from puma_control.controllers.task_space_control import (
     TASK_DIM,
     TaskSpaceBase,
@@ -145,14 +145,12 @@ class ParallelForceMotion(TaskSpaceBase):
         """Advance the filter to ``t`` [s] and return ``J^T (Hp u0 + Cp p' + Gp + f)``, in
         [N m], shape (nv,)."""
         force = measured_contact_force(measurement, "ParallelForceMotion")
-        dt = t - self._t_last
+        dt = elapsed(self._t_last, t)
         if dt > 0.0:
             if not abs(dt - self._discrete_dt) <= 1e-9 * dt:  # a new period (round-off aside), or the first
                 self._discretise(dt)
             self._filter = self._phi @ self._filter + self._gamma @ self._held_error
-            self._t_last = t
-        elif dt < 0.0:
-            raise InvalidInputError(f"update at t = {t} s after t = {self._t_last} s; call reset to restart")
+            self._t_last = float(t)
         f_desired = self.desired_force(t)
         f_error = f_desired - force
         n = TASK_DIM

@@ -61,7 +61,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from puma_control.controllers.base import Measurement, gain_matrix
+from puma_control.controllers.base import Measurement, elapsed, gain_matrix
 from puma_control.controllers.base_parameters import BaseParameters
 from puma_control.controllers.base_parameters import base_parameters as find_base_parameters
 from puma_control.errors import InvalidInputError
@@ -269,11 +269,7 @@ class SlidingAdaptive:
         """Advance the estimate over ``[t_prev, t]`` and return ``tau = Y_SL â - K s`` [N m]."""
         if self._t_prev is None:
             self.reset(t, measurement)
-        dt = float(t) - self._t_prev
-        if dt < 0.0:
-            raise InvalidInputError(
-                f"update at t = {t} s is before the previous call at {self._t_prev} s; call reset() to restart"
-            )
+        dt = elapsed(self._t_prev, t)
         q, v, v_r, a_r = self._sliding(t, measurement)
         y_sl = _combine(self._call, q, v, v_r, a_r, self.regressor_method, self._zeros)
         if self._columns is not None:

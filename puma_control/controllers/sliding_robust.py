@@ -49,7 +49,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from puma_control.controllers.base import Measurement, gain_matrix
+from puma_control.controllers.base import Measurement, elapsed, gain_matrix
 from puma_control.controllers.disturbance_bound import EndEffectorForceBound
 from puma_control.errors import GainError, InvalidInputError
 from puma_control.model.pinocchio_model import unchecked
@@ -186,11 +186,7 @@ class SlidingRobust:
         """Advance φ over ``[t_prev, t]`` and return the torque in [N m], shape (nv,)."""
         if self._t_prev is None:
             self.reset(t, measurement)
-        dt = float(t) - self._t_prev
-        if dt < 0.0:
-            raise InvalidInputError(
-                f"update at t = {t} s is before the previous call at {self._t_prev} s; call reset() to restart"
-            )
+        dt = elapsed(self._t_prev, t)
         model = self.model
         q = as_vector(measurement.q, model.nq, "measurement.q")
         v = as_vector(measurement.v, model.nv, "measurement.v")
