@@ -101,7 +101,7 @@ def make_fixed(point, normal, rng):
 def make_pushing(point, normal, rng):
     s, s_dot = rng.uniform(-0.05, 0.05), rng.uniform(-0.5, 0.5)
     n = normal / np.linalg.norm(normal)
-    wall = PrescribedForceWall(normal, point - s * n, Ramp(0.0, 1.0, 0.0, 20.0), stiffness=2.0e4, damping=300.0)
+    wall = PrescribedForceWall(point - s * n, normal, Ramp(0.0, 1.0, 0.0, 20.0), stiffness=2.0e4, damping=300.0)
     return wall, np.array([s, s_dot])
 
 
@@ -332,7 +332,7 @@ def test_static_penetration_exact_on_an_axis():
     ee = ee_state([0.25, -0.5, -3e-3])
     for wall, state in (
         (PenaltyWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]), np.zeros(0)),
-        (PrescribedForceWall([0.0, 0.0, 1.0], [0.0, 0.0, 0.0], 7.0), np.zeros(2)),
+        (PrescribedForceWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 7.0), np.zeros(2)),
         (SpringWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]), np.zeros(2)),
     ):
         wrench, _ = wall.evaluate(0.0, ee, state)
@@ -342,7 +342,7 @@ def test_static_penetration_exact_on_an_axis():
 
 def test_a_moving_wall_drives_the_depth_rate():
     """A still end-effector and a wall coming at it at s_dot: force k delta + c s_dot."""
-    wall = PrescribedForceWall([0.0, 1.0, 0.0], [0.0, 0.0, 0.0], 0.0)
+    wall = PrescribedForceWall([0.0, 0.0, 0.0], [0.0, 1.0, 0.0], 0.0)
     ee = ee_state([0.0, -1e-3, 0.0])
     wrench, _ = wall.evaluate(0.0, ee, np.array([0.0, 0.1]))
     expected = wall.stiffness * 1e-3 + wall.damping * 0.1
@@ -360,7 +360,7 @@ def test_defaults_and_normalised_normal():
     assert wall.damping == pytest.approx(2.0 * math.sqrt(DEFAULT_CONTACT_STIFFNESS * REFERENCE_EE_MASS))
     body = SpringWall([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], mass=2.0)
     assert body.damping == pytest.approx(critical_damping(DEFAULT_CONTACT_STIFFNESS, 2.0))
-    assert PrescribedForceWall([1.0, 0.0, 0.0], [0.0, 0.0, 0.0], 5.0, damping=0.0).damping == 0.0
+    assert PrescribedForceWall([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 5.0, damping=0.0).damping == 0.0
     for element in (wall, body):
         assert element.contact is True
     assert wall.state_size == 0 and body.state_size == 2
@@ -377,8 +377,8 @@ def test_defaults_and_normalised_normal():
         (lambda: PenaltyWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], name="a.b"), "name"),
         (lambda: SpringWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], mass=0.0), "mass"),
         (lambda: SpringWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], ground_stiffness=-5.0), "ground_stiffness"),
-        (lambda: PrescribedForceWall([0, 0, 1], [0, 0, 0], 1.0, ground_damping=np.nan), "ground_damping"),
-        (lambda: PrescribedForceWall([0, 0, 1], [0, 0, 0], [1.0, 2.0, 3.0]), "force_profile must give a number"),
+        (lambda: PrescribedForceWall([0, 0, 0], [0, 0, 1], 1.0, ground_damping=np.nan), "ground_damping"),
+        (lambda: PrescribedForceWall([0, 0, 0], [0, 0, 1], [1.0, 2.0, 3.0]), "force_profile must give a number"),
     ],
 )
 def test_wall_validation(build, match):
@@ -394,7 +394,7 @@ def test_wall_validation(build, match):
 def test_wall_body_equations_of_motion():
     rng = np.random.default_rng(SEED + 4)
     n = np.array([0.0, -1.0, 0.0])
-    push = PrescribedForceWall(n, [0.0, 0.0, 0.0], Ramp(0.0, 2.0, 0.0, 30.0), mass=2.0, ground_damping=7.0)
+    push = PrescribedForceWall([0.0, 0.0, 0.0], n, Ramp(0.0, 2.0, 0.0, 30.0), mass=2.0, ground_damping=7.0)
     spring = SpringWall([0.0, 0.0, 0.0], n, mass=2.0, ground_stiffness=800.0, ground_damping=7.0)
     for _ in range(100):
         t = rng.uniform(0.0, 3.0)
@@ -418,7 +418,7 @@ def test_prescribed_force_wall_delivers_a_ramp():
     at rest it delivers F."""
     normal = np.array([-1.0, 0.0, 0.0])
     profile = Ramp(2.0, 6.0, 0.0, 20.0)
-    wall = PrescribedForceWall(normal, [0.5, 0.1, 0.3], profile)
+    wall = PrescribedForceWall([0.5, 0.1, 0.3], normal, profile)
     ee = ee_state([0.5, 0.1, 0.3])
     ts, states = rk4(wall_derivative(wall, ee), wall.initial_state(), 0.0, 10.0, 1e-3)
 
@@ -437,7 +437,7 @@ def test_prescribed_force_wall_delivers_a_step_across_a_gap():
     """The wall starts 5 mm from the end-effector, is pushed with 20 N from 0.5 s, hits it,
     and settles pressing with 20 N; the contact never pulls on the way."""
     normal = np.array([0.0, 0.0, 1.0])
-    wall = PrescribedForceWall(normal, [0.0, 0.0, -5e-3], Step(0.5, 0.0, 20.0), name="floor")
+    wall = PrescribedForceWall([0.0, 0.0, -5e-3], normal, Step(0.5, 0.0, 20.0), name="floor")
     ee = ee_state([0.0, 0.0, 0.0])
     ts, states = rk4(wall_derivative(wall, ee), wall.initial_state(), 0.0, 4.0, 1e-3)
     forces = np.array([wall.log(t, ee, s)["force"] for t, s in zip(ts, states)])
@@ -562,7 +562,7 @@ def test_applied_wrench_checks_a_callable_when_called():
 def test_elements_follow_the_protocol():
     for element in (
         PenaltyWall([0, 0, 0], [0, 0, 1]),
-        PrescribedForceWall([0, 0, 1], [0, 0, 0], 1.0),
+        PrescribedForceWall([0, 0, 0], [0, 0, 1], 1.0),
         SpringWall([0, 0, 0], [0, 0, 1]),
         AppliedWrench([0.0, 0.0, 1.0]),
     ):
@@ -572,7 +572,7 @@ def test_elements_follow_the_protocol():
 def test_environment_sums_separates_stacks_and_prefixes():
     rng = np.random.default_rng(SEED + 7)
     fixed = PenaltyWall([0.0, 0.0, 1e-3], [0.0, 0.0, 1.0], name="floor")  # 1 mm deep
-    pushing = PrescribedForceWall([-1.0, 0.0, 0.0], [2e-3, 0.0, 0.0], Constant(20.0), name="pusher")
+    pushing = PrescribedForceWall([2e-3, 0.0, 0.0], [-1.0, 0.0, 0.0], Constant(20.0), name="pusher")
     disturbance = AppliedWrench([10.0, -20.0, 30.0, 1.0, 2.0, 3.0], frame="ee")
     spring = SpringWall([0.0, 1e-3, 0.0], [0.0, -1.0, 0.0], name="spring")
     elements = [fixed, pushing, disturbance, spring]

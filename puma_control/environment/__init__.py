@@ -14,7 +14,7 @@ a force sensor reads ``f_contact = -f_ext`` summed over the contact elements.
 
 Example:
     >>> from puma_control.environment import AppliedWrench, Environment, PrescribedForceWall, Ramp
-    >>> wall = PrescribedForceWall([-1.0, 0.0, 0.0], [0.6, 0.0, 0.4], Ramp(2.0, 6.0, 0.0, 20.0))
+    >>> wall = PrescribedForceWall([0.6, 0.0, 0.4], [-1.0, 0.0, 0.0], Ramp(2.0, 6.0, 0.0, 20.0))
     >>> environment = Environment([wall])
     >>> environment.state_size
     2

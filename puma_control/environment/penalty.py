@@ -173,7 +173,35 @@ def check_name(name: object) -> str:
     return name
 
 
-class PenaltyWall:
+class SurfaceProperties:
+    """The read-only properties of an element whose contact is ``self.surface`` (a
+    :class:`PenaltyContact`): shared by the fixed wall and the wall bodies."""
+
+    surface: PenaltyContact
+
+    @property
+    def point(self) -> np.ndarray:
+        """A point of the surface (at rest, for a moving wall), world axes, in [m], (3,)."""
+        return self.surface.point
+
+    @property
+    def normal(self) -> np.ndarray:
+        """Unit normal toward the robot (for a moving wall also the direction of its motion),
+        world axes, (3,)."""
+        return self.surface.normal
+
+    @property
+    def stiffness(self) -> float:
+        """Contact stiffness, in [N/m]."""
+        return self.surface.stiffness
+
+    @property
+    def damping(self) -> float:
+        """Contact damping, in [N s/m]."""
+        return self.surface.damping
+
+
+class PenaltyWall(SurfaceProperties):
     """A fixed wall: a plane with unilateral penalty contact (no state).
 
     Force on the end-effector, world axes: ``f_ext = n max(0, k delta + c delta_dot)`` while
@@ -212,26 +240,6 @@ class PenaltyWall:
     def state_size(self) -> int:
         """0: the wall does not move."""
         return 0
-
-    @property
-    def point(self) -> np.ndarray:
-        """A point of the surface, world axes, in [m], (3,) (read-only)."""
-        return self.surface.point
-
-    @property
-    def normal(self) -> np.ndarray:
-        """Unit normal toward the robot, world axes, (3,) (read-only)."""
-        return self.surface.normal
-
-    @property
-    def stiffness(self) -> float:
-        """Contact stiffness, in [N/m]."""
-        return self.surface.stiffness
-
-    @property
-    def damping(self) -> float:
-        """Contact damping, in [N s/m]."""
-        return self.surface.damping
 
     def initial_state(self) -> np.ndarray:
         """Empty state, shape (0,)."""

@@ -53,6 +53,7 @@ from puma_control.environment.penalty import (
     DEFAULT_CONTACT_STIFFNESS,
     ContactState,
     PenaltyContact,
+    SurfaceProperties,
     check_name,
     critical_damping,
 )
@@ -75,7 +76,7 @@ DEFAULT_GROUND_DAMPING = 10.0
 DEFAULT_GROUND_STIFFNESS = 1.0e3
 
 
-class _WallBody:
+class _WallBody(SurfaceProperties):
     """What both wall bodies share: the moving plane, the mass and the logging."""
 
     contact = True
@@ -93,26 +94,6 @@ class _WallBody:
     def state_size(self) -> int:
         """2: ``[s, s_dot]``, displacement along the normal in [m] and its rate in [m/s]."""
         return 2
-
-    @property
-    def point(self) -> np.ndarray:
-        """A point of the plane at ``s = 0``, world axes, in [m], (3,) (read-only)."""
-        return self.surface.point
-
-    @property
-    def normal(self) -> np.ndarray:
-        """Unit normal toward the robot (and direction of ``s``), world axes, (3,) (read-only)."""
-        return self.surface.normal
-
-    @property
-    def stiffness(self) -> float:
-        """Contact stiffness, in [N/m]."""
-        return self.surface.stiffness
-
-    @property
-    def damping(self) -> float:
-        """Contact damping, in [N s/m]."""
-        return self.surface.damping
 
     def initial_state(self) -> np.ndarray:
         """``[0, 0]``: the wall starts at ``point``, at rest."""
@@ -159,16 +140,16 @@ class PrescribedForceWall(_WallBody):
     force sensor reads ``-f_ext``. Out of contact the wall moves freely under :math:`F`
     (toward the robot for :math:`F > 0`, away from it for :math:`F < 0`).
 
-    For example ``PrescribedForceWall(normal=[-1, 0, 0], position=p_ee0,
+    For example ``PrescribedForceWall(point=p_ee0, normal=[-1, 0, 0],
     force_profile=Ramp(2.0, 6.0, 0.0, 20.0))``: the wall's surface touches the end-effector's
     start position ``p_ee0``, the wall lies beyond it along +x and pushes it toward -x with a
     force ramped from 0 to 20 N over 2-6 s (the report's impedance study).
 
     Args:
+        point: A point of the wall's surface at the start (``s = 0``), world axes, in [m],
+            (3,).
         normal: Normal pointing out of the wall toward the robot, world axes, (3,)
             (normalised); also the direction the wall slides and is pushed.
-        position: A point of the wall's surface at the start (``s = 0``), world axes, in [m],
-            (3,).
         force_profile: :math:`F(t)` in [N]: a number, a scalar profile
             (:mod:`~puma_control.environment.profiles`) or a callable of ``t`` in [s].
         stiffness: Contact stiffness, in [N/m].
@@ -186,8 +167,8 @@ class PrescribedForceWall(_WallBody):
 
     def __init__(
         self,
+        point: object,
         normal: object,
-        position: object,
         force_profile: ProfileLike,
         stiffness: float = DEFAULT_CONTACT_STIFFNESS,
         damping: float | None = None,
@@ -195,7 +176,7 @@ class PrescribedForceWall(_WallBody):
         ground_damping: float = DEFAULT_GROUND_DAMPING,
         name: str = "pushing_wall",
     ) -> None:
-        super().__init__(position, normal, stiffness, damping, mass, name)
+        super().__init__(point, normal, stiffness, damping, mass, name)
         self.force_profile = as_profile(force_profile, "force_profile", shapes=((),))
         self.ground_damping = as_positive_scalar(ground_damping, "ground_damping", allow_zero=True)
 
@@ -215,7 +196,7 @@ class PrescribedForceWall(_WallBody):
 
     def __repr__(self) -> str:
         return (
-            f"PrescribedForceWall(normal={self.normal.tolist()}, position={self.point.tolist()}, "
+            f"PrescribedForceWall(point={self.point.tolist()}, normal={self.normal.tolist()}, "
             f"force_profile={self.force_profile!r}, stiffness={self.stiffness}, damping={self.damping}, "
             f"mass={self.mass}, ground_damping={self.ground_damping}, name={self.name!r})"
         )

@@ -181,7 +181,7 @@ def run_impedance_wall(
     q0 = report_start_configuration()
     model = load_puma("planar")
     # The wall's outward normal is the direction it pushes the flange: toward the base.
-    wall = PrescribedForceWall(PUSH_DIRECTION, model.frame_position(q0), Ramp(*ramp, 0.0, WALL_FORCE))
+    wall = PrescribedForceWall(model.frame_position(q0), PUSH_DIRECTION, Ramp(*ramp, 0.0, WALL_FORCE))
     plant = _plant(plant_variant, payload, payload_com)
     simulator = Simulator(plant, _controller(model, q0), dt=DT, environment=[wall])
     result, wall_time = timed(lambda: simulator.run(duration, q0=q0))
