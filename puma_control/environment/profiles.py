@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import bisect
 import math
+from abc import ABC, abstractmethod
 from collections.abc import Callable
 
 import numpy as np
@@ -105,7 +106,7 @@ def _out(value: Value) -> Value:
 # ----------------------------------------------------------------------------------------
 
 
-class Profile:
+class Profile(ABC):
     """Base class of the profiles: ``profile(t)`` and ``profile.sample(times)``.
 
     Attributes:
@@ -115,9 +116,9 @@ class Profile:
 
     shape: tuple[int, ...] = ()
 
-    def __call__(self, t: float) -> Value:  # pragma: no cover - abstract
+    @abstractmethod
+    def __call__(self, t: float) -> Value:
         """The value at time ``t`` in [s]."""
-        raise NotImplementedError
 
     def sample(self, times: ArrayLike) -> np.ndarray:
         """Values at an array of times in [s], shape ``(N,) + shape``, for plots."""

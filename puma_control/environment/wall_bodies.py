@@ -45,6 +45,7 @@ least ~0.1 kg).
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 
 import numpy as np
 
@@ -76,7 +77,7 @@ DEFAULT_GROUND_DAMPING = 10.0
 DEFAULT_GROUND_STIFFNESS = 1.0e3
 
 
-class _WallBody(SurfaceProperties):
+class _WallBody(SurfaceProperties, ABC):
     """What both wall bodies share: the moving plane, the mass and the logging."""
 
     contact = True
@@ -103,8 +104,10 @@ class _WallBody(SurfaceProperties):
         """Depth, depth rate and normal force for the wall state ``[s, s_dot]``."""
         return self.surface.evaluate(ee, float(state[0]), float(state[1]))
 
+    @abstractmethod
     def _acceleration(self, t: float, s: float, s_dot: float, force: float) -> float:
-        raise NotImplementedError  # pragma: no cover
+        """The wall's acceleration [m/s^2] at offset ``s`` [m], rate ``s_dot`` [m/s] under the
+        normal contact force ``force`` [N]."""
 
     def evaluate(self, t: float, ee: EndEffectorState, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``f_ext = f_c n`` in world axes, (6,), and ``[s_dot, s_ddot]``, (2,)."""
