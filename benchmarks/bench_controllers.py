@@ -22,7 +22,17 @@ import numpy as np
 import pinocchio as pin
 
 from puma_control import load_puma
-from puma_control.controllers import ComputedTorque, EndEffectorForceBound, Measurement, SlidingAdaptive, SlidingRobust
+from puma_control.controllers import (
+    ComputedTorque,
+    EndEffectorForceBound,
+    HybridForceMotion,
+    Measurement,
+    ParallelForceMotion,
+    SlidingAdaptive,
+    SlidingRobust,
+    TaskSpaceImpedance,
+)
+from puma_control.trajectories import Constant
 from puma_control.scenarios.common import report_joint_trajectory
 from puma_control.simulation import Simulator
 
@@ -40,8 +50,24 @@ def per_call_times(function: Callable[[], object], calls: int, repeats: int) -> 
     return np.array(batches)
 
 
+def task_space_factories(model, q):
+    """Task-space controllers around the flange position at ``q`` (the report's gains)."""
+    hold = Constant(model.frame_position(q))
+    push = [-1.0, 0.0, 0.0]
+    return {
+        "impedance": lambda: TaskSpaceImpedance(model, hold, stiffness=[100.0, 1000.0, 1000.0], damping=50.0),
+        "parallel_force": lambda: ParallelForceMotion(
+            model, hold, 25.0, inertia=20.0, damping=50.0, stiffness=500.0, filter_inertia=20.0, filter_damping=95.0, force_direction=push
+        ),
+        "hybrid_force": lambda: HybridForceMotion(
+            model, hold, 25.0, position_selection=[1, 1, 0], force_selection=[0, 0, 1],
+            rotation=[[0, 0, -1], [-1, 0, 0], [0, 1, 0]], kp=500.0, kd=50.0, kf=30.0, kdf=100.0, force_direction=push,
+        ),
+    }
+
+
 def controller_factories(model, reference):
-    """Controllers to time, name -> zero-argument constructor."""
+    """Joint-space controllers to time, name -> zero-argument constructor."""
     return {
         "computed_torque": lambda: ComputedTorque(model, reference, kp=100.0, kd=20.0),
         "sliding_adaptive (30 parameters)": lambda: SlidingAdaptive(model, reference, k=10.0, lam=10.0, adaptation_gain=1000.0),
@@ -68,8 +94,9 @@ def main() -> None:
     rnea_median = float(np.median(rnea))
     rows = {"pinocchio_rnea": rnea}
 
-    measurement = Measurement(t=1.0, q=q, v=v)
-    for name, make in controller_factories(model, reference).items():
+    measurement = Measurement(t=1.0, q=q, v=v, contact_force=np.array([20.0, 0.0, 0.0]))
+    factories = {**controller_factories(model, reference), **task_space_factories(model, q)}
+    for name, make in factories.items():
         controller = make()
         controller.reset(0.0, measurement)
         clock = itertools.cycle(np.arange(0.0, reference.t_end, 1e-3))  # times along the trajectory
