@@ -99,7 +99,9 @@ def main() -> None:
     for name, make in factories.items():
         controller = make()
         controller.reset(0.0, measurement)
-        clock = itertools.cycle(np.arange(0.0, reference.t_end, 1e-3))  # times along the trajectory
+        # Increasing times that stay on the trajectory for every call (stateful controllers
+        # reject going back in time).
+        clock = itertools.count(0.0, reference.t_end / (args.calls * (args.repeats + 2)))
         rows[f"{name}.update"] = per_call_times(lambda: controller.update(next(clock), measurement), args.calls, args.repeats)
 
     # Whole closed loop: 1 ms RK4 steps (4 ABA calls each) with computed torque at 1 kHz.
