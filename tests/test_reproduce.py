@@ -54,3 +54,22 @@ def test_every_study_saved_loadable_results(reproduction):
     assert len({f.name.split("__")[0] for f in files}) >= len(STUDIES) - 1  # robust-bound simulates nothing
     for file in files[:3]:
         assert len(SimulationResult.load(file)) > 0
+
+
+def test_a_failing_guaranteed_claim_makes_the_command_fail(tmp_path, monkeypatch, capsys):
+    from puma_control.reproduce import Claim, Verdict, reproduction
+
+    failing = Claim("X1", "test", "a guarantee that does not hold", "-", lambda m: Verdict("1", "0 < 0", False), guaranteed=True)
+    monkeypatch.setattr(reproduction, "STUDIES", ("ct-matched",))
+    monkeypatch.setattr(reproduction, "REPORT_CLAIMS", [failing])
+    assert main(["reproduce", "--quick", "--jobs", "1", "--out", str(tmp_path)]) == 1
+    assert "guaranteed claim(s) failed: X1" in capsys.readouterr().err
+
+
+def test_claims_with_missing_metrics_are_not_evaluated():
+    from puma_control.reproduce import Metrics, evaluate_claims, failed_guarantees
+
+    results = evaluate_claims(REPORT_CLAIMS, Metrics({}))
+    assert {r.status for r in results} == {"not evaluated"}
+    assert "did not run" in results[0].problem
+    assert len(failed_guarantees(results)) == sum(c.guaranteed for c in REPORT_CLAIMS)
