@@ -195,7 +195,12 @@ def _prediction(m: Metrics) -> Verdict:
 
 def _overshoot_planar(m: Metrics) -> Verdict:
     simulated, predicted = m("impedance-step", "overshoot_planar_20N_percent"), m("impedance-step", "overshoot_scalar_prediction_percent")
-    return Verdict(f"{simulated:.2f} % simulated vs {predicted:.2f} % predicted", "within 1 percentage point of the prediction", abs(simulated - predicted) < 1.0)
+    start, peak = m("impedance-step", "hp_xx_start_kg"), m("impedance-step", "hp_xx_at_peak_planar_20N_kg")
+    return Verdict(
+        f"{simulated:.2f} % simulated vs {predicted:.2f} % predicted; Hp_xx {start:.2f} kg at the start, {peak:.2f} kg at the peak",
+        "within 1 percentage point of the prediction",
+        abs(simulated - predicted) < 1.0,
+    )
 
 
 def _overshoot_true(m: Metrics) -> Verdict:
@@ -280,7 +285,7 @@ TASK_SPACE_CLAIMS = [
           "zeta 0.6829, 5.13 %", _prediction),
     Claim("C22", "Fig. 27", "Planar plant, 20 N step: the overshoot is close to the prediction",
           "4.98 %", _overshoot_planar,
-          deviation="Hp_xx falls from 13.4 to 8.9 kg along the 0.2 m path at our start pose: the local damping ratio rises to 0.84"),
+          deviation="Hp_xx falls along the 0.2 m path from our start pose (see ours), so the local damping ratio rises"),
     Claim("C23", "Fig. 27", "True plant, 20 N step: a larger overshoot than the planar plant's",
           "9.48 %", _overshoot_true,
           deviation="our two variants differ only in the lateral (joint-1) inertia; a step along x at q1 = 0 barely moves joint 1"),
@@ -288,7 +293,7 @@ TASK_SPACE_CLAIMS = [
           "the impedance the controller promises", _linear_closed_loop, guaranteed=True),
     Claim("C25", "Fig. 30", "Parallel control: force settling just over 2 s for every transient",
           "just over 2 s", _settling,
-          deviation="for a stiff environment the filter decays at K_V/(2 K_A) = 95/40 1/s, which settles in about 1.7 s; the report's wall was softer"),
+          deviation="for a stiff environment the force settles at the filter's rate K_V/(2 K_A), in about 8 K_A/K_V; the report's wall was softer"),
     Claim("C26", "Fig. 30", "Parallel control drives the force error to zero (integral action of the filter); the measured force equals the desired one",
           "zero steady-state error", _zero_force_error, guaranteed=True),
     Claim("C27", "Fig. 31", "Force has priority: after the force reference drops to 0 the flange leaves the wall although the position reference lies inside it; joint errors are largest then",
