@@ -51,6 +51,17 @@ def as_matrix(value: object, shape: tuple[int, int], name: str) -> np.ndarray:
     return array
 
 
+def as_finite_scalar(value: object, name: str) -> float:
+    """Return ``value`` as a finite float (any sign)."""
+    try:
+        number = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be a number, got {value!r}") from None
+    if not np.isfinite(number):
+        raise InvalidInputError(f"{name} must be finite, got {number}")
+    return number
+
+
 def as_positive_scalar(value: object, name: str, *, allow_zero: bool = False) -> float:
     """Return ``value`` as a finite float that is > 0 (or >= 0 with ``allow_zero``)."""
     try:

@@ -202,10 +202,10 @@ def test_sample_matches_calls(profile):
     [
         (lambda: Ramp(6.0, 2.0, 0.0, 20.0), "t_end must be after t_start"),
         (lambda: Ramp(2.0, 2.0, 0.0, 20.0), "use Step"),
-        (lambda: Ramp(np.nan, 2.0, 0.0, 20.0), "t_start must be a finite time"),
+        (lambda: Ramp(np.nan, 2.0, 0.0, 20.0), r"t_start \[s\] must be finite"),
         (lambda: Ramp(0.0, 1.0, [0.0, 0.0, 0.0], [1.0] * 6), "same shape"),
         (lambda: Ramp(0.0, 1.0, 0.0, np.inf), "NaN or inf"),
-        (lambda: Step("soon", 0.0, 1.0), "t_step must be a time"),
+        (lambda: Step("soon", 0.0, 1.0), r"t_step \[s\] must be a number"),
         (lambda: Step(1.0, np.zeros((2, 3)), 1.0), "1-D array"),
         (lambda: Steps([2.0, 1.0], [1.0, 2.0]), "strictly increasing"),
         (lambda: Steps([1.0, 1.0], [1.0, 2.0]), "strictly increasing"),

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from puma_control.errors import InvalidInputError
+from puma_control.validation import as_finite_scalar
 
 __all__ = [
     "StepResponseMetrics",
@@ -326,17 +327,17 @@ def step_response(
             f"y must have shape ({times.size},) for step_response, got shape {signal.shape}; "
             "call step_response once per column, e.g. y[:, j]"
         )
-    step_time = _as_finite_float(t_step, "t_step")
+    step_time = as_finite_scalar(t_step, "t_step")
     if not times[0] <= step_time < times[-1]:
         raise InvalidInputError(
             f"t_step = {step_time} lies outside the data; it must satisfy "
             f"t[0] = {times[0]} <= t_step < t[-1] = {times[-1]}"
         )
-    final = _as_finite_float(y_final, "y_final")
+    final = as_finite_scalar(y_final, "y_final")
     if y_initial is None:
         initial = float(_interpolate_rows(times, signal, step_time))
     else:
-        initial = _as_finite_float(y_initial, "y_initial")
+        initial = as_finite_scalar(y_initial, "y_initial")
     step = final - initial
     if abs(step) <= 8 * np.finfo(float).eps * max(abs(initial), abs(final)):
         origin = "given" if y_initial is not None else f"the signal's value at t_step = {step_time}"
@@ -345,7 +346,7 @@ def step_response(
             f"{origin}); the metrics are relative to the step size, so pass a y_initial that "
             "differs from y_final"
         )
-    band = _as_finite_float(settling_band, "settling_band")
+    band = as_finite_scalar(settling_band, "settling_band")
     if not 0.0 < band < 1.0:
         raise InvalidInputError(
             f"settling_band must satisfy 0 < settling_band < 1 (a fraction of the step size, "
@@ -450,17 +451,6 @@ def _as_signal(value: object, n_samples: int, name: str) -> np.ndarray:
     return array
 
 
-def _as_finite_float(value: object, name: str) -> float:
-    """``value`` as a finite float."""
-    try:
-        number = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a number, got {value!r}") from None
-    if not np.isfinite(number):
-        raise InvalidInputError(f"{name} must be finite, got {number}")
-    return number
-
-
 def _rise_levels(rise_band: object) -> tuple[float, float]:
     """The two rise levels, checked to satisfy ``0 <= low < high <= 1``."""
     try:
@@ -469,8 +459,8 @@ def _rise_levels(rise_band: object) -> tuple[float, float]:
         raise InvalidInputError(
             f"rise_band must be a pair (low, high) of fractions, e.g. (0.1, 0.9), got {rise_band!r}"
         ) from None
-    low = _as_finite_float(low, "rise_band[0]")
-    high = _as_finite_float(high, "rise_band[1]")
+    low = as_finite_scalar(low, "rise_band[0]")
+    high = as_finite_scalar(high, "rise_band[1]")
     if not 0.0 <= low < high <= 1.0:
         raise InvalidInputError(
             f"rise_band must satisfy 0 <= low < high <= 1 (fractions of the step), got "
@@ -485,7 +475,7 @@ def _window_length(
     """The steady-state window length in [s], checked to satisfy ``0 < window <= span``."""
     if window is None:
         return default
-    length = _as_finite_float(window, name)
+    length = as_finite_scalar(window, name)
     if not 0.0 < length <= span * (1.0 + 1e-12):
         raise InvalidInputError(
             f"{name} must satisfy 0 < {name} <= {span_name} = {span} [s], "

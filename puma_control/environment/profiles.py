@@ -40,6 +40,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from puma_control.errors import InvalidInputError
+from puma_control.validation import as_finite_scalar
 
 __all__ = ["Constant", "Profile", "ProfileLike", "Ramp", "Step", "Steps", "as_profile"]
 
@@ -50,16 +51,6 @@ Value = float | np.ndarray
 # ----------------------------------------------------------------------------------------
 # Checks
 # ----------------------------------------------------------------------------------------
-
-
-def _finite_time(value: object, name: str) -> float:
-    try:
-        number = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a time in [s], got {value!r}") from None
-    if not math.isfinite(number):
-        raise InvalidInputError(f"{name} must be a finite time in [s], got {number}")
-    return number
 
 
 def _as_value(value: object, name: str) -> np.ndarray:
@@ -186,8 +177,8 @@ class Ramp(Profile):
     def __init__(
         self, t_start: float, t_end: float, start_value: float | ArrayLike, end_value: float | ArrayLike
     ) -> None:
-        self.t_start = _finite_time(t_start, "t_start")
-        self.t_end = _finite_time(t_end, "t_end")
+        self.t_start = as_finite_scalar(t_start, "t_start [s]")
+        self.t_end = as_finite_scalar(t_end, "t_end [s]")
         if not self.t_end > self.t_start:
             raise InvalidInputError(
                 f"t_end must be after t_start, got t_start={self.t_start}, t_end={self.t_end}; "
@@ -313,7 +304,7 @@ class Step(Steps):
     """
 
     def __init__(self, t_step: float, before: float | ArrayLike, after: float | ArrayLike) -> None:
-        t_jump = _finite_time(t_step, "t_step")
+        t_jump = as_finite_scalar(t_step, "t_step [s]")
         values = [_as_value(before, "before"), _as_value(after, "after")]
         shape = _common_shape(values, ["before", "after"])
         super().__init__([t_jump], np.broadcast_to(values[1], shape)[np.newaxis], np.broadcast_to(values[0], shape))

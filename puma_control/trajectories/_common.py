@@ -57,17 +57,6 @@ def as_sized_vector(
     return as_vector(value, size, name).copy()
 
 
-def as_finite_scalar(value: object, name: str) -> float:
-    """Return ``value`` as a finite float (any sign)."""
-    try:
-        number = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(number):
-        raise InvalidInputError(f"{name} must be finite, got {number}")
-    return number
-
-
 def as_duration(value: object, name: str = "duration", *, allow_inf: bool = False) -> float:
     """Return ``value`` as a duration in [s]: finite (or ``+inf`` if allowed) and > 0."""
     if allow_inf and isinstance(value, (float, int)) and value == math.inf:

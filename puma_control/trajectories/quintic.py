@@ -6,11 +6,11 @@ import numpy as np
 
 from puma_control.trajectories._common import (
     as_duration,
-    as_finite_scalar,
     as_signal_vector,
     as_sized_vector,
 )
 from puma_control.trajectories.piecewise_quintic import PiecewiseQuintic
+from puma_control.validation import as_finite_scalar
 
 
 class Quintic(PiecewiseQuintic):

@@ -11,13 +11,13 @@ from puma_control.errors import InvalidInputError
 from puma_control.trajectories._common import (
     TrajectoryBase,
     as_duration,
-    as_finite_scalar,
     as_signal_vector,
     as_sized_vector,
     as_time,
     as_time_array,
 )
 from puma_control.trajectories.trajectory import TrajectoryPoint
+from puma_control.validation import as_finite_scalar
 
 
 class Sinusoid(TrajectoryBase):
