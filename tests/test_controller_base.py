@@ -36,3 +36,16 @@ def test_elapsed_time_between_updates():
         elapsed(2.0, 1.0)
     with pytest.raises(InvalidInputError, match="not reset"):
         elapsed(None, 1.0)
+
+
+def test_joint_controllers_reject_a_reference_of_the_wrong_size():
+    from puma_control import load_puma
+    from puma_control.controllers import ComputedTorque, SlidingAdaptive
+    from puma_control.trajectories import Constant
+
+    model = load_puma()
+    for make in (lambda r: ComputedTorque(model, r), lambda r: SlidingAdaptive(model, r)):
+        with pytest.raises(InvalidInputError, match="2 components but the model has nq = 3"):
+            make(Constant([0.0, 0.0]))
+        with pytest.raises(InvalidInputError, match="evaluate"):
+            make(np.zeros(3))

@@ -117,3 +117,13 @@ def elapsed(previous: float | None, t: float) -> float:
     if dt < 0.0:
         raise InvalidInputError(f"update at t = {t} s is before the previous one at {previous} s; call reset() to restart")
     return dt
+
+
+def joint_reference(reference, model):  # -> Trajectory
+    """Check that ``reference`` is a joint-space trajectory for ``model`` (one component per
+    joint, with ``evaluate(t)``) and return it."""
+    if not callable(getattr(reference, "evaluate", None)):
+        raise InvalidInputError(f"the reference must be a trajectory with evaluate(t) (see puma_control.trajectories), got {type(reference).__name__}")
+    if getattr(reference, "dim", None) != model.nq:
+        raise InvalidInputError(f"the reference has {getattr(reference, 'dim', None)} components but the model has nq = {model.nq}")
+    return reference

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from puma_control.controllers.base import Measurement, gain_matrix
+from puma_control.controllers.base import Measurement, gain_matrix, joint_reference
 from puma_control.model.pinocchio_model import unchecked
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory
@@ -31,7 +31,7 @@ class ComputedTorque:
     def __init__(self, model: RobotModel, reference: Trajectory, kp: object = 100.0, kd: object = 20.0) -> None:
         self.model = model
         self._model = unchecked(model)  # measurements come checked; skip per-call checks
-        self.reference = reference
+        self.reference = joint_reference(reference, model)
         self.kp = gain_matrix(kp, model.nv, "kp")
         self.kd = gain_matrix(kd, model.nv, "kd")
         self._error = np.zeros(model.nv)

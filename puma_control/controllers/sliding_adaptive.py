@@ -61,7 +61,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from puma_control.controllers.base import Measurement, elapsed, gain_matrix
+from puma_control.controllers.base import Measurement, elapsed, gain_matrix, joint_reference
 from puma_control.controllers.base_parameters import BaseParameters
 from puma_control.controllers.base_parameters import base_parameters as find_base_parameters
 from puma_control.errors import InvalidInputError
@@ -170,11 +170,9 @@ class SlidingAdaptive:
     ) -> None:
         if regressor not in REGRESSOR_METHODS:
             raise InvalidInputError(f"regressor must be one of {REGRESSOR_METHODS}, got {regressor!r}")
-        if reference.dim != model.nq:
-            raise InvalidInputError(f"the reference has {reference.dim} components but the model has nq = {model.nq}")
         nv = model.nv
         self.model = model
-        self.reference = reference
+        self.reference = joint_reference(reference, model)
         self.regressor_method = regressor
         self.k = gain_matrix(k, nv, "k")
         self.lam = gain_matrix(lam, nv, "lam")

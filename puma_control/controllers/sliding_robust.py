@@ -49,7 +49,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from puma_control.controllers.base import Measurement, elapsed, gain_matrix
+from puma_control.controllers.base import Measurement, elapsed, gain_matrix, joint_reference
 from puma_control.controllers.disturbance_bound import EndEffectorForceBound
 from puma_control.errors import GainError, InvalidInputError
 from puma_control.model.pinocchio_model import unchecked
@@ -113,11 +113,9 @@ class SlidingRobust:
         ):
             if value not in allowed:
                 raise InvalidInputError(f"{name} must be one of {allowed}, got {value!r}")
-        if reference.dim != model.nq:
-            raise InvalidInputError(f"the reference has {reference.dim} components but the model has nq = {model.nq}")
         nv = model.nv
         self.model = model
-        self.reference = reference
+        self.reference = joint_reference(reference, model)
         lam_matrix = gain_matrix(lam, nv, "lam")
         if np.count_nonzero(lam_matrix - np.diag(np.diag(lam_matrix))):
             raise GainError(f"lam must be diagonal (one boundary layer per joint), got\n{lam_matrix}")
