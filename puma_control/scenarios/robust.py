@@ -268,9 +268,11 @@ def robust_constant_250(quick: bool = False) -> ScenarioRun:
     run.metrics.update(metrics)
     run.wall_time += wall
     left = [j for j in (1, 2, 3) if metrics[f"worst_case_in_layer_joint{j}_percent"] < 100.0]
+    peak = max(run.metrics[f"peak_disturbance_over_bound_joint{j}_ratio"] for j in (1, 2, 3))
     run.notes.append(
-        "the report's joint 2 left the layer at 250 N; here the (+250, +250, +250) N force stays below the bound "
-        "along the trajectory (the constant F is a worst case over all configurations and force directions)"
+        "the report's joint 2 left the layer at 250 N; here the (+250, +250, +250) N force reaches at most "
+        f"{peak:.2f} of the bound along the trajectory (the constant F is a worst case over all configurations "
+        "and force directions)"
     )
     run.notes.append(
         f"at each joint's worst configuration and force direction, 250 N pushes joint(s) {left} out of the layer "
