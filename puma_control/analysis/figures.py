@@ -18,7 +18,9 @@ DESIRED_STYLE = {"color": "tab:green", "linestyle": "--", "linewidth": 1.6}
 """Desired signals are green dashed throughout, as in the source report."""
 
 
-def _rows(count: int, height: float = 2.2, width: float = 8.0, sharex: bool = True):
+def stacked_axes(count: int, height: float = 2.2, width: float = 8.0, sharex: bool = True):
+    """A figure with ``count`` panels stacked vertically, sharing the time axis;
+    ``height`` and ``width`` in [inch] (height per panel)."""
     figure = Figure(figsize=(width, height * count + 0.6), layout="constrained")
     axes = figure.subplots(count, 1, sharex=sharex, squeeze=False)[:, 0]
     return figure, axes
@@ -27,7 +29,7 @@ def _rows(count: int, height: float = 2.2, width: float = 8.0, sharex: bool = Tr
 def joint_tracking_figure(result: SimulationResult, title: str, *, desired_key: str = "q_desired") -> Figure:
     """Measured and desired joint positions, one panel per joint, in [deg]."""
     q_desired = result.telemetry[desired_key]
-    figure, axes = _rows(result.q.shape[1])
+    figure, axes = stacked_axes(result.q.shape[1])
     for j, axis in enumerate(axes):
         axis.plot(result.t, np.degrees(result.q[:, j]), color="tab:red", label="measured")
         axis.plot(result.t, np.degrees(q_desired[:, j]), label="desired", **DESIRED_STYLE)
@@ -42,7 +44,7 @@ def joint_tracking_figure(result: SimulationResult, title: str, *, desired_key: 
 def joint_error_figure(results: Mapping[str, SimulationResult], title: str, *, error_key: str = "q_error") -> Figure:
     """Joint tracking errors ``q - q_d`` of several runs, one panel per joint, in [mrad]."""
     first = next(iter(results.values()))
-    figure, axes = _rows(first.q.shape[1])
+    figure, axes = stacked_axes(first.q.shape[1])
     for label, result in results.items():
         for j, axis in enumerate(axes):
             axis.plot(result.t, 1e3 * result.telemetry[error_key][:, j], label=label)
@@ -80,7 +82,7 @@ def time_series_figure(
 ) -> Figure:
     """Generic stacked panels: each ``(ylabel, {label: signal})`` against time ``t`` [s];
     an optional desired signal per panel is drawn green dashed."""
-    figure, axes = _rows(len(panels))
+    figure, axes = stacked_axes(len(panels))
     for index, (axis, (ylabel, signals)) in enumerate(zip(axes, panels)):
         for label, signal in signals.items():
             axis.plot(t, signal, label=label)

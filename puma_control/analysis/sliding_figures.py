@@ -12,19 +12,13 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from puma_control.analysis.figures import DESIRED_STYLE
+from puma_control.analysis.figures import DESIRED_STYLE, stacked_axes
 
 PARAMETER_NAMES = ("m", "m cx", "m cy", "m cz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
 """Pinocchio's order of the 10 inertial parameters of a body."""
 
 LAYER_STYLE = {"color": "black", "linestyle": "--", "linewidth": 1.0}
 """The boundary layer's edges ``±φ``."""
-
-
-def _rows(count: int, height: float = 2.2, width: float = 8.0):
-    figure = Figure(figsize=(width, height * count + 0.6), layout="constrained")
-    axes = figure.subplots(count, 1, sharex=True, squeeze=False)[:, 0]
-    return figure, axes
 
 
 def sliding_surface_figure(
@@ -50,7 +44,7 @@ def sliding_surface_figure(
     s = np.asarray(s)
     phi = np.broadcast_to(np.asarray(phi, dtype=np.float64), s.shape)
     joints = list(range(s.shape[1])) if joints is None else list(joints)
-    figure, axes = _rows(len(joints))
+    figure, axes = stacked_axes(len(joints))
     for axis, j in zip(axes, joints, strict=True):
         if log_scale:
             axis.semilogy(t, np.abs(s[:, j]), color="tab:red", label="|s|")
@@ -92,7 +86,7 @@ def parameter_estimate_figure(
     if names is None:
         names = [f"{PARAMETER_NAMES[i % 10]} (body {i // 10 + 1})" for i in range(count)]
     panels = int(np.ceil(count / per_panel))
-    figure, axes = _rows(panels, height=2.6)
+    figure, axes = stacked_axes(panels, height=2.6)
     colours = [f"C{i}" for i in range(10)]
     for panel, axis in enumerate(axes):
         for offset, index in enumerate(range(panel * per_panel, min(count, (panel + 1) * per_panel))):
@@ -111,7 +105,7 @@ def parameter_estimate_figure(
 def lyapunov_figure(t: np.ndarray, values: Mapping[str, np.ndarray], title: str) -> Figure:
     """Lyapunov functions V(t) of several runs, in [J], each relative to its start
     (``V(t) - V(0)``), which the theory says never rises."""
-    figure, axes = _rows(1, height=3.0)
+    figure, axes = stacked_axes(1, height=3.0)
     for label, value in values.items():
         axes[0].plot(t, value - value[0], label=label)
     axes[0].set_ylabel("V(t) - V(0) [J]")
@@ -151,7 +145,7 @@ def bound_surface_figure(
 
 def joint_comparison_figure(t: np.ndarray, q_desired: np.ndarray, runs: Mapping[str, np.ndarray], title: str) -> Figure:
     """Joint positions of several runs against the desired ones (green dashed), in [deg]."""
-    figure, axes = _rows(q_desired.shape[1])
+    figure, axes = stacked_axes(q_desired.shape[1])
     for j, axis in enumerate(axes):
         for label, q in runs.items():
             axis.plot(t, np.degrees(q[:, j]), label=label)

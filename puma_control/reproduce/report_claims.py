@@ -324,26 +324,34 @@ REPORT_CLAIMS: list[Claim] = [*CT_CLAIMS, *SLIDING_CLAIMS, *TASK_SPACE_CLAIMS]
 """Every claim, in the report's order."""
 
 
+def _table2_analogue(m: Metrics) -> Table:
+    constant = _per_joint(m, "robust-varying-150", "table2_constant_rms_s_joint{j}_rad_per_s")
+    varying = _per_joint(m, "robust-varying-150", "table2_varying_rms_s_joint{j}_rad_per_s")
+    report = ((0.7808, 0.2562), (1.4635, 0.3003), (0.9608, 0.2737))
+    rows = [[str(j), f"{c:.4f}", f"{v:.4f}", f"{r[0]:.4f}", f"{r[1]:.4f}"] for j, c, v, r in zip(JOINTS, constant, varying, report)]
+    header = ("joint", "constant F (ours)", "state-varying F (ours)", "constant F (report)", "state-varying F (report)")
+    return Table("Table 2: RMS distance from the sliding surface [rad/s], 150 N", header, rows)
+
+
+def _tracking_table(m: Metrics) -> Table:
+    runs = (
+        ("computed torque", "ct-mismatched"),
+        ("sliding adaptive, P = 1000", "adaptive-p1000"),
+        ("sliding adaptive, P = 1", "adaptive-p1"),
+        ("sliding robust (constant F), 150 N disturbance", "robust-constant-150"),
+        ("computed torque, 150 N disturbance", "ct-disturbed-150"),
+    )
+    rows = [[label, f"{m(study, 'rms_error_joints_rad'):.3e}"] for label, study in runs]
+    return Table("Joint tracking, true plant and planar model: RMS joint error [rad]", ("controller", "RMS error [rad]"), rows)
+
+
 def report_tables(m: Metrics) -> list[Table]:
-    """The report's Table 2 analogue and the joint-space tracking comparison, from this run."""
+    """The report's Table 2 analogue and the joint-space tracking comparison, from this run;
+    a table whose study failed is left out."""
     tables = []
-    try:
-        constant = _per_joint(m, "robust-varying-150", "table2_constant_rms_s_joint{j}_rad_per_s")
-        varying = _per_joint(m, "robust-varying-150", "table2_varying_rms_s_joint{j}_rad_per_s")
-        report = ((0.7808, 0.2562), (1.4635, 0.3003), (0.9608, 0.2737))
-        rows = [[str(j), f"{c:.4f}", f"{v:.4f}", f"{r[0]:.4f}", f"{r[1]:.4f}"] for j, c, v, r in zip(JOINTS, constant, varying, report)]
-        tables.append(Table("Table 2: RMS distance from the sliding surface [rad/s], 150 N", ("joint", "constant F (ours)", "state-varying F (ours)", "constant F (report)", "state-varying F (report)"), rows))
-    except UnknownNameError:  # a study failed: its table is left out
-        pass
-    try:
-        rows = [
-            ["computed torque", f"{m('ct-mismatched', 'rms_error_joints_rad'):.3e}"],
-            ["sliding adaptive, P = 1000", f"{m('adaptive-p1000', 'rms_error_joints_rad'):.3e}"],
-            ["sliding adaptive, P = 1", f"{m('adaptive-p1', 'rms_error_joints_rad'):.3e}"],
-            ["sliding robust (constant F), 150 N disturbance", f"{m('robust-constant-150', 'rms_error_joints_rad'):.3e}"],
-            ["computed torque, 150 N disturbance", f"{m('ct-disturbed-150', 'rms_error_joints_rad'):.3e}"],
-        ]
-        tables.append(Table("Joint tracking, true plant and planar model: RMS joint error [rad]", ("controller", "RMS error [rad]"), rows))
-    except UnknownNameError:  # a study failed: its table is left out
-        pass
+    for make in (_table2_analogue, _tracking_table):
+        try:
+            tables.append(make(m))
+        except UnknownNameError:
+            continue
     return tables
