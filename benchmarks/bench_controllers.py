@@ -33,7 +33,7 @@ from puma_control.controllers import (
     TaskSpaceImpedance,
 )
 from puma_control.trajectories import Constant
-from puma_control.scenarios.common import report_joint_trajectory
+from puma_control.report.setups import report_joint_trajectory
 from puma_control.simulation import Simulator
 
 

@@ -11,7 +11,8 @@ Quick start::
 from importlib.metadata import PackageNotFoundError, version
 
 from puma_control.errors import PumaControlError
-from puma_control.model import PinocchioModel, RobotModel, load_example_robot, load_puma, puma_configuration
+from puma_control.model import PinocchioModel, RobotModel
+from puma_control.robots import load_example_robot, load_puma, puma_configuration
 
 try:
     __version__ = version("puma-control")

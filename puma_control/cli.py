@@ -40,7 +40,7 @@ def _format_model(model) -> str:
 
 def _cmd_info(args: argparse.Namespace) -> int:
     from puma_control import __version__
-    from puma_control.model import load_puma, urdf_directory
+    from puma_control.robots import load_puma, urdf_directory
 
     print(f"puma-control {__version__}; URDF files in {urdf_directory()}")
     for variant in ("true", "planar"):
@@ -50,7 +50,7 @@ def _cmd_info(args: argparse.Namespace) -> int:
 
 
 def _cmd_urdf(args: argparse.Namespace) -> int:
-    from puma_control.model.puma_urdf import write_puma_urdfs
+    from puma_control.robots.puma_urdf import write_puma_urdfs
 
     for path in write_puma_urdfs(args.out):
         print(path)
@@ -58,7 +58,7 @@ def _cmd_urdf(args: argparse.Namespace) -> int:
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
-    from puma_control.scenarios import scenarios
+    from puma_control.report.studies import scenarios
 
     registered = scenarios()
     width = max(len(name) for name in registered)
@@ -74,7 +74,7 @@ def _format_metric(value: float) -> str:
 def _cmd_run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from puma_control.scenarios import get_scenario
+    from puma_control.report.studies import get_scenario
 
     selected = [get_scenario(name) for name in args.names]  # fail early on a typo
     for entry in selected:
@@ -95,7 +95,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from puma_control.reproduce import reproduce
+    from puma_control.report import reproduce
 
     reproduction = reproduce(args.out, quick=args.quick, jobs=args.jobs)
     print("Claims of the source report:")

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from puma_control.cli import main
-from puma_control.model.puma_urdf import puma_urdf_string
+from puma_control.robots.puma_urdf import puma_urdf_string
 
 
 def test_info_prints_all_four_models(capsys):

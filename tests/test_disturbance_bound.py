@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from puma_control import load_puma
-from puma_control.controllers.disturbance_bound import EndEffectorForceBound, bound_on_grid, maximum_bound
+from puma_control.model.disturbance_bound import EndEffectorForceBound, bound_on_grid, maximum_bound
 from puma_control.errors import InvalidInputError, UnknownNameError
 
 D_MAX = 200.0  # [N]

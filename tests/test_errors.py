@@ -7,7 +7,7 @@ import pytest
 
 from puma_control import PinocchioModel, PumaControlError, load_puma
 from puma_control.errors import InvalidInputError, UnknownNameError, URDFError, URDFFileNotFoundError
-from puma_control.model.loaders import puma_urdf_path
+from puma_control.robots.puma560 import puma_urdf_path
 
 
 def test_missing_urdf_file(tmp_path):

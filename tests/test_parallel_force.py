@@ -11,8 +11,8 @@ import pytest
 from puma_control import load_puma
 from puma_control.controllers.base import Measurement
 from puma_control.controllers.parallel_force import ParallelForceMotion
-from puma_control.controllers.task_space import task_space_dynamics
-from puma_control.controllers.task_space_control import force_reference
+from puma_control.model.task_space import task_space_dynamics
+from puma_control.controllers.task_space_base import force_reference
 from puma_control.environment import Steps
 from puma_control.errors import GainError, InvalidInputError
 from puma_control.trajectories import Constant, MinimumJerk

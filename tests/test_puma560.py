@@ -7,9 +7,9 @@ import pinocchio as pin
 import pytest
 
 from puma_control import load_puma, puma_configuration
-from puma_control.model.puma_urdf import URDF_FILENAMES, puma_urdf_string
+from puma_control.robots.puma_urdf import URDF_FILENAMES, puma_urdf_string
 from puma_control.model.urdf_io import check_urdf_file
-from puma_control.model.loaders import puma_urdf_path, urdf_directory
+from puma_control.robots.puma560 import puma_urdf_path, urdf_directory
 
 # Typed from reference/puma560_parameters.md, independently of the package's table.
 DH = [  # d, a, alpha

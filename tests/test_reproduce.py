@@ -7,8 +7,8 @@ import re
 import pytest
 
 from puma_control.cli import main
-from puma_control.reproduce import STUDIES
-from puma_control.reproduce.report_claims import REPORT_CLAIMS
+from puma_control.report import STUDIES
+from puma_control.report.report_claims import REPORT_CLAIMS
 
 
 @pytest.fixture(scope="module")
@@ -57,7 +57,7 @@ def test_every_study_saved_loadable_results(reproduction):
 
 
 def test_a_failing_guaranteed_claim_makes_the_command_fail(tmp_path, monkeypatch, capsys):
-    from puma_control.reproduce import Claim, Verdict, reproduction
+    from puma_control.report import Claim, Verdict, reproduction
 
     failing = Claim("X1", "test", "a guarantee that does not hold", "-", lambda m: Verdict("1", "0 < 0", False), guaranteed=True)
     monkeypatch.setattr(reproduction, "STUDIES", ("ct-matched",))
@@ -67,7 +67,7 @@ def test_a_failing_guaranteed_claim_makes_the_command_fail(tmp_path, monkeypatch
 
 
 def test_claims_with_missing_metrics_are_not_evaluated():
-    from puma_control.reproduce import Metrics, evaluate_claims, failed_guarantees
+    from puma_control.report import Metrics, evaluate_claims, failed_guarantees
 
     results = evaluate_claims(REPORT_CLAIMS, Metrics({}))
     assert {r.status for r in results} == {"not evaluated"}

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from puma_control.cli import main
-from puma_control.scenarios import get_scenario, scenarios
-from puma_control.scenarios.common import report_joint_trajectory
-from puma_control.scenarios.computed_torque import run_computed_torque
+from puma_control.report.studies import get_scenario, scenarios
+from puma_control.report.setups import report_joint_trajectory
+from puma_control.report.studies.computed_torque import run_computed_torque
 
 MATCHED_RMS_LIMIT = 1e-4  # [rad], the issue's bar for "perfect tracking"
 
@@ -47,7 +47,7 @@ def test_model_errors_degrade_tracking(full_runs):
 def test_matched_error_shrinks_with_the_step():
     """The matched run's residual is the zero-order hold's: halving dt halves it."""
     from puma_control.controllers import ComputedTorque
-    from puma_control.model import load_puma
+    from puma_control.robots import load_puma
     from puma_control.simulation import Simulator
 
     reference = report_joint_trajectory(2.0)

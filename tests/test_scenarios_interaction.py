@@ -10,10 +10,10 @@ import pytest
 from matplotlib.figure import Figure
 
 from puma_control.cli import main
-from puma_control.scenarios import get_scenario, scenarios
-from puma_control.scenarios.force_control import PUSH_DIRECTION
-from puma_control.scenarios.hybrid_force import KDF_VALUES
-from puma_control.scenarios.impedance import second_order_overshoot
+from puma_control.report.studies import get_scenario, scenarios
+from puma_control.report.studies.force_control import PUSH_DIRECTION
+from puma_control.report.studies.hybrid_force import KDF_VALUES
+from puma_control.report.studies.impedance import second_order_overshoot
 from puma_control.simulation.result import SimulationResult
 
 NAMES = ("impedance-wall", "impedance-step", "parallel-force", "hybrid-force", "hybrid-kdf-sweep")

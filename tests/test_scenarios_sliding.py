@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from puma_control.cli import main
-from puma_control.scenarios import get_scenario, scenarios
+from puma_control.report.studies import get_scenario, scenarios
 
 ADAPTIVE = ("adaptive-p1000", "adaptive-p1", "adaptive-payload")
 ROBUST = (

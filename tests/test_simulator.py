@@ -13,11 +13,10 @@ from puma_control.simulation import (
     PlantEffects,
     SimulationResult,
     Simulator,
-    puma_armature,
-    puma_friction,
     rk4_step,
     semi_implicit_euler_step,
 )
+from puma_control.robots import puma_armature, puma_friction
 from puma_control.trajectories import Constant, MinimumJerk
 
 

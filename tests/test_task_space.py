@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from puma_control import load_example_robot, load_puma
-from puma_control.controllers import task_space_dynamics
+from puma_control.model import task_space_dynamics
 
 TOL = 1e-9
 

@@ -11,7 +11,7 @@ import pytest
 
 from puma_control import PinocchioModel, load_puma
 from puma_control.errors import InvalidInputError, UnsupportedOperationError
-from puma_control.scenarios.computed_torque import run_computed_torque
+from puma_control.report.studies.computed_torque import run_computed_torque
 from puma_control.viz import MeshcatViewer
 
 

@@ -61,14 +61,14 @@ from __future__ import annotations
 import numpy as np
 
 from puma_control.controllers.base import Measurement, elapsed, gain_matrix
-from puma_control.controllers.task_space_control import (
+from puma_control.controllers.task_space_base import (
     TASK_DIM,
     TaskSpaceBase,
     as_task_reference,
     force_reference,
     measured_contact_force,
 )
-from puma_control.environment.profiles import ProfileLike
+from puma_control.trajectories.profiles import ProfileLike
 from puma_control.errors import InvalidInputError
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory
@@ -121,7 +121,7 @@ class HybridForceMotion(TaskSpaceBase):
         reference: Task-space position trajectory ``p_r(t)``, world axes, in [m].
         desired_force: ``f_d(t)``, the contact force the tool should apply, in [N]: a scalar
             (number, scalar profile, callable) along ``force_direction``, or a (3,) force in
-            world axes (see :func:`~puma_control.controllers.task_space_control.force_reference`).
+            world axes (see :func:`~puma_control.controllers.task_space_base.force_reference`).
         position_selection: ``S_p`` (constraint-frame axes), diagonal 0/1, (3,) or (3, 3).
         force_selection: ``S_f``, likewise, disjoint from ``S_p``.
         rotation: ``R``, constraint frame -> world (default identity).

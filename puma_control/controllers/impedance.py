@@ -3,7 +3,7 @@ reference, without a force sensor.
 
 Task ``p``: the position of a frame's origin (the tool flange ``"ee"`` by default), world
 axes, in [m]. With ``Hp, Cp p', Gp`` of the controller's model
-(:func:`~puma_control.controllers.task_space.task_space_dynamics`) and the reference
+(:func:`~puma_control.model.task_space.task_space_dynamics`) and the reference
 ``(p_d, v_d, a_d)``:
 
     F   = Hp a_d + D (v_d - p') + K (p_d - p) + Cp p' + Gp,      tau = J^T F.
@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from puma_control.controllers.base import Measurement, gain_matrix
-from puma_control.controllers.task_space_control import TASK_DIM, TaskSpaceBase, as_task_reference
+from puma_control.controllers.task_space_base import TASK_DIM, TaskSpaceBase, as_task_reference
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory
 

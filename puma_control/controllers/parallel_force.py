@@ -37,14 +37,14 @@ import numpy as np
 from scipy.linalg import expm
 
 from puma_control.controllers.base import Measurement, elapsed, gain_matrix
-from puma_control.controllers.task_space_control import (
+from puma_control.controllers.task_space_base import (
     TASK_DIM,
     TaskSpaceBase,
     as_task_reference,
     force_reference,
     measured_contact_force,
 )
-from puma_control.environment.profiles import ProfileLike
+from puma_control.trajectories.profiles import ProfileLike
 from puma_control.errors import InvalidInputError
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory
@@ -58,7 +58,7 @@ class ParallelForceMotion(TaskSpaceBase):
         reference: Task-space position trajectory ``p_d(t)``, world axes, in [m].
         desired_force: ``f_d(t)``, the contact force the tool should apply, in [N]: a scalar
             (number, scalar profile, callable) along ``force_direction``, or a (3,) force in
-            world axes (see :func:`~puma_control.controllers.task_space_control.force_reference`).
+            world axes (see :func:`~puma_control.controllers.task_space_base.force_reference`).
         inertia: Apparent inertia Hm of the motion loop, in [kg] (scalar, (3,) or SPD 3x3).
         damping: D, in [N s/m].
         stiffness: K, in [N/m].

@@ -23,7 +23,7 @@ inertial parameters: the true-COM PUMA, a payload), ``H ds/dt + C s = Y_SL ã - 
 
 (``dH/dt = C + Cᵀ``), so s -> 0 and e -> 0; â converges to the true parameters only on a
 persistently exciting trajectory, and only in the base-parameter subspace (the others do not
-act). See :mod:`puma_control.controllers.base_parameters`.
+act). See :mod:`puma_control.model.base_parameters`.
 
 **The regressor.** One call of Pinocchio's ``computeJointTorqueRegressor`` gives
 ``Y(q, w, a) pi = H a + C(q, w) w + g``, not ``C(q, v) v_r``. Because ``C(q, v) w`` of the
@@ -62,8 +62,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from puma_control.controllers.base import Measurement, elapsed, gain_matrix, joint_reference
-from puma_control.controllers.base_parameters import BaseParameters
-from puma_control.controllers.base_parameters import base_parameters as find_base_parameters
+from puma_control.model.base_parameters import BaseParameters
+from puma_control.model.base_parameters import base_parameters as find_base_parameters
 from puma_control.errors import InvalidInputError
 from puma_control.model.pinocchio_model import unchecked
 from puma_control.model.protocol import RobotModel
@@ -143,7 +143,7 @@ class SlidingAdaptive:
             scalar, vector of one value per adapted parameter, or an SPD matrix of that size.
         base_parameters: ``False``: adapt all ``10 * nbodies`` standard parameters;
             ``True``: adapt only the base parameters (found from the model's regressor with
-            :func:`~puma_control.controllers.base_parameters.base_parameters`); or a
+            :func:`~puma_control.model.base_parameters.base_parameters`); or a
             :class:`BaseParameters` to use.
         initial_estimate: Initial â (standard or base, as adapted); default: from ``model``.
         regressor: ``"two-call"`` (default) or ``"three-call"`` Slotine–Li regressor.

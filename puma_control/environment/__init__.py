@@ -30,7 +30,7 @@ from puma_control.environment.penalty import (
     critical_damping,
     penalty_force,
 )
-from puma_control.environment.profiles import Constant, Profile, Ramp, Step, Steps, as_profile
+from puma_control.trajectories.profiles import Constant, Profile, Ramp, Step, Steps, as_profile
 from puma_control.environment.wall_bodies import PrescribedForceWall, SpringWall
 from puma_control.environment.wrench import AppliedWrench
 

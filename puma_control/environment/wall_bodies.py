@@ -58,7 +58,7 @@ from puma_control.environment.penalty import (
     check_name,
     critical_damping,
 )
-from puma_control.environment.profiles import ProfileLike, as_profile
+from puma_control.trajectories.profiles import ProfileLike, as_profile
 from puma_control.validation import as_positive_scalar
 
 __all__ = [
@@ -154,7 +154,7 @@ class PrescribedForceWall(_WallBody):
         normal: Normal pointing out of the wall toward the robot, world axes, (3,)
             (normalised); also the direction the wall slides and is pushed.
         force_profile: :math:`F(t)` in [N]: a number, a scalar profile
-            (:mod:`~puma_control.environment.profiles`) or a callable of ``t`` in [s].
+            (:mod:`~puma_control.trajectories.profiles`) or a callable of ``t`` in [s].
         stiffness: Contact stiffness, in [N/m].
         damping: Contact damping, in [N s/m]; ``None``: ``2 sqrt(stiffness * mass)``.
         mass: Wall mass :math:`m`, in [kg].

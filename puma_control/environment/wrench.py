@@ -12,7 +12,7 @@ import numpy as np
 
 from puma_control.environment.base import EndEffectorState
 from puma_control.environment.penalty import check_name
-from puma_control.environment.profiles import ProfileLike, as_profile
+from puma_control.trajectories.profiles import ProfileLike, as_profile
 from puma_control.errors import InvalidInputError
 
 __all__ = ["FRAMES", "AppliedWrench"]
@@ -38,7 +38,7 @@ class AppliedWrench:
 
     Args:
         profile_or_constant: A (3,) or (6,) array, or a vector profile
-            (:mod:`~puma_control.environment.profiles`, e.g. ``Step(1.0, 0.0, [0, 0, 50])``),
+            (:mod:`~puma_control.trajectories.profiles`, e.g. ``Step(1.0, 0.0, [0, 0, 50])``),
             or any callable of ``t`` in [s] returning a (3,) or (6,) array.
         frame: ``"world"`` or ``"ee"``.
         name: Prefix of its logged signals.

@@ -1,7 +1,7 @@
 """Fixed-step closed-loop simulation and its results."""
 
 from puma_control.simulation.integrators import INTEGRATORS, rk4_step, semi_implicit_euler_step
-from puma_control.simulation.plant_effects import JointFriction, MeasurementNoise, PlantEffects, puma_armature, puma_friction
+from puma_control.simulation.plant_effects import JointFriction, MeasurementNoise, PlantEffects
 from puma_control.simulation.result import SimulationResult
 from puma_control.simulation.simulator import Simulator
 
@@ -12,8 +12,6 @@ __all__ = [
     "PlantEffects",
     "SimulationResult",
     "Simulator",
-    "puma_armature",
-    "puma_friction",
     "rk4_step",
     "semi_implicit_euler_step",
 ]

@@ -1,6 +1,7 @@
 """Imperfections of the simulated plant, all off by default: joint friction, torque limits,
 measurement noise. Reflected rotor inertia (armature) belongs to the model itself:
-``plant.with_armature(puma_armature(nv))``.
+``plant.with_armature(armature)`` (for the PUMA 560,
+:func:`puma_control.robots.puma560.puma_armature`).
 """
 
 from __future__ import annotations
@@ -10,7 +11,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from puma_control.errors import InvalidInputError
-from puma_control.model.puma560_parameters import DRIVE_TRAIN
 from puma_control.validation import as_positive_scalar, as_vector
 
 
@@ -48,23 +48,6 @@ class JointFriction:
             "coulomb_negative": self.coulomb_negative.tolist(),
             "smoothing": self.smoothing,
         }
-
-
-def puma_friction(nv: int = 3, smoothing: float = 1e-3) -> JointFriction:
-    """Link-side friction of the PUMA 560's first ``nv`` joints from the drive-train table:
-    viscous ``G^2 B``, Coulomb ``|G| Tc``."""
-    rows = DRIVE_TRAIN[:nv]
-    return JointFriction(
-        viscous=np.array([r.link_viscous for r in rows]),
-        coulomb_positive=np.array([r.link_coulomb[0] for r in rows]),
-        coulomb_negative=np.array([r.link_coulomb[1] for r in rows]),
-        smoothing=as_positive_scalar(smoothing, "smoothing"),
-    )
-
-
-def puma_armature(nv: int = 3) -> np.ndarray:
-    """Reflected rotor inertia ``G^2 Jm`` of the PUMA 560's first ``nv`` joints, in [kg m^2]."""
-    return np.array([row.armature for row in DRIVE_TRAIN[:nv]])
 
 
 @dataclass(frozen=True)

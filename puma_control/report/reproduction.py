@@ -8,10 +8,10 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from puma_control.reproduce.claims import ClaimResult, Metrics, evaluate_claims, failed_guarantees
-from puma_control.reproduce.report import Table, write_html, write_markdown
-from puma_control.reproduce.report_claims import REPORT_CLAIMS, report_tables
-from puma_control.reproduce.runner import StudyOutcome, run_studies
+from puma_control.report.claims import ClaimResult, Metrics, evaluate_claims, failed_guarantees
+from puma_control.report.writer import Table, write_html, write_markdown
+from puma_control.report.report_claims import REPORT_CLAIMS, report_tables
+from puma_control.report.runner import StudyOutcome, run_studies
 
 STUDIES = (
     "ct-matched",

@@ -23,7 +23,7 @@ Classes: :class:`Constant`, :class:`Ramp`, :class:`Step`, :class:`Steps`; every 
 accepted wherever a profile is; :func:`as_profile` turns constants into :class:`Constant`.
 
 Example:
-    >>> from puma_control.environment.profiles import Ramp
+    >>> from puma_control.trajectories.profiles import Ramp
     >>> push = Ramp(t_start=2.0, t_end=6.0, start_value=0.0, end_value=20.0)
     >>> push(1.0), push(4.0), push(9.0)
     (0.0, 10.0, 20.0)

@@ -2,7 +2,7 @@
 
 Setup: the 3-DOF PUMA with the true centre-of-mass positions as the plant, the planar-COM
 model as the controller's model (and so as the initial parameter estimate), the shared joint
-trajectory :func:`~puma_control.scenarios.common.report_joint_trajectory`, 1 ms RK4 steps and
+trajectory :func:`~puma_control.report.setups.report_joint_trajectory`, 1 ms RK4 steps and
 a 1 kHz controller, no disturbance and no drive-train effects. The Slotine–Li controller
 (:class:`~puma_control.controllers.sliding_adaptive.SlidingAdaptive`) adapts all 30 standard
 parameters with the report's gains ``K = 10 I`` [N m s/rad] and ``P = 1000 I`` (Fig. 7) or
@@ -35,12 +35,12 @@ import numpy as np
 
 from puma_control.analysis.figures import joint_error_figure, joint_tracking_figure
 from puma_control.analysis.sliding_figures import lyapunov_figure, parameter_estimate_figure
-from puma_control.controllers.base_parameters import base_parameters
+from puma_control.model.base_parameters import base_parameters
 from puma_control.controllers.sliding_adaptive import SlidingAdaptive
-from puma_control.model.loaders import load_puma
-from puma_control.scenarios.common import joint_tracking_metrics, report_joint_trajectory, timed
-from puma_control.scenarios.computed_torque import run_computed_torque
-from puma_control.scenarios.registry import ScenarioRun, scenario
+from puma_control.robots.puma560 import load_puma
+from puma_control.report.setups import joint_tracking_metrics, report_joint_trajectory, timed
+from puma_control.report.studies.computed_torque import run_computed_torque
+from puma_control.report.registry import ScenarioRun, scenario
 from puma_control.simulation.simulator import Simulator
 
 K = 10.0  # [N m s/rad], the report's

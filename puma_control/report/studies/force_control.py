@@ -1,7 +1,7 @@
 """The force-control studies' shared setup, and the parallel motion/force study (report
 Figs. 29-32).
 
-Setup shared with :mod:`puma_control.scenarios.hybrid_force`:
+Setup shared with :mod:`puma_control.report.studies.hybrid_force`:
 
 - start :data:`FORCE_START_CONFIGURATION` ``[0, 65, -155] deg``: arm in the x-z plane facing
   +x, forearm horizontal, flange at ``(0.614, -0.150, 1.043)`` m, ``Hp_xx = 10.5`` kg, well
@@ -36,11 +36,11 @@ from puma_control.analysis.force_figures import (
 )
 from puma_control.analysis.metrics import step_response
 from puma_control.controllers.parallel_force import ParallelForceMotion
-from puma_control.controllers.task_space_control import joint_path
+from puma_control.model.kinematics import joint_path
 from puma_control.environment import SpringWall, Steps
-from puma_control.model.loaders import load_puma
-from puma_control.scenarios.common import timed
-from puma_control.scenarios.registry import ScenarioRun, scenario
+from puma_control.robots.puma560 import load_puma
+from puma_control.report.setups import timed
+from puma_control.report.registry import ScenarioRun, scenario
 from puma_control.simulation.result import SimulationResult
 from puma_control.simulation.simulator import Simulator
 from puma_control.trajectories import MinimumJerk

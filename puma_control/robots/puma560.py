@@ -1,5 +1,5 @@
-"""Loaders: the PUMA 560 variants shipped with the package, and other arms from
-example-robot-data."""
+"""The PUMA 560 as a robot of the core: the URDF variants shipped with the package, their
+loader, named configurations and drive-train effects (friction, armature)."""
 
 from __future__ import annotations
 
@@ -7,10 +7,12 @@ from pathlib import Path
 
 import numpy as np
 
-from puma_control.errors import MissingDependencyError, ModelError, unknown_name
+from puma_control.errors import ModelError, unknown_name
 from puma_control.model.pinocchio_model import PinocchioModel
-from puma_control.model.puma560_parameters import NAMED_CONFIGURATIONS, VARIANTS
-from puma_control.model.puma_urdf import URDF_FILENAMES
+from puma_control.simulation.plant_effects import JointFriction
+from puma_control.validation import as_positive_scalar
+from puma_control.robots.puma560_parameters import DRIVE_TRAIN, NAMED_CONFIGURATIONS, VARIANTS
+from puma_control.robots.puma_urdf import URDF_FILENAMES
 
 WRIST_MODES = ("locked", "free")
 """``"locked"``: 3-DOF arm, joints 4-6 fixed at zero (the source report's arm);
@@ -79,25 +81,18 @@ def puma_configuration(name: str, dof: int = 3) -> np.ndarray:
     return np.array(NAMED_CONFIGURATIONS[name][:dof])
 
 
-def load_example_robot(name: str, *, ee_frame: str | None = None, locked_joints: dict[str, float] | None = None) -> PinocchioModel:
-    """Load another arm shipped by example-robot-data (for example ``"ur5"`` or ``"panda"``)
-    through the same URDF path as the PUMA.
+def puma_friction(nv: int = 3, smoothing: float = 1e-3) -> JointFriction:
+    """Link-side friction of the PUMA 560's first ``nv`` joints from the drive-train table:
+    viscous ``G^2 B``, Coulomb ``|G| Tc``."""
+    rows = DRIVE_TRAIN[:nv]
+    return JointFriction(
+        viscous=np.array([r.link_viscous for r in rows]),
+        coulomb_positive=np.array([r.link_coulomb[0] for r in rows]),
+        coulomb_negative=np.array([r.link_coulomb[1] for r in rows]),
+        smoothing=as_positive_scalar(smoothing, "smoothing"),
+    )
 
-    Args:
-        name: Robot name as listed by ``example_robot_data.ROBOTS``.
-        ee_frame: Default task-space frame (default: the model's last frame).
-        locked_joints: Joints to lock, name -> position (for example a gripper's fingers).
-    """
-    try:
-        import example_robot_data as erd
-    except ImportError as exc:  # pragma: no cover - it is a runtime dependency
-        raise MissingDependencyError("example robots need `pip install example-robot-data-loaders`") from exc
-    loaders = erd.robots_loader.ROBOTS
-    if name not in loaders:
-        raise unknown_name("example robot", name, sorted(loaders))
-    loader = loaders[name]
-    subpath = f"{loader.path}/{loader.urdf_subpath}/{loader.urdf_filename}"
-    urdf = Path(erd.getModelPath(subpath)) / subpath
-    if getattr(loader, "free_flyer", False):
-        raise ModelError(f"{name!r} is a floating-base robot; only fixed-base arms are supported")
-    return PinocchioModel.from_urdf(urdf, ee_frame=ee_frame, locked_joints=locked_joints, metadata={"robot": name})
+
+def puma_armature(nv: int = 3) -> np.ndarray:
+    """Reflected rotor inertia ``G^2 Jm`` of the PUMA 560's first ``nv`` joints, in [kg m^2]."""
+    return np.array([row.armature for row in DRIVE_TRAIN[:nv]])

@@ -10,8 +10,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from puma_control.reproduce.claims import ClaimResult
-from puma_control.reproduce.runner import StudyOutcome
+from puma_control.report.claims import ClaimResult
+from puma_control.report.runner import StudyOutcome
 
 _FIGURE_NUMBER = re.compile(r"^fig(\d+)")
 

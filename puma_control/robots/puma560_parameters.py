@@ -3,7 +3,7 @@
 Source: the consensus model of Corke & Armstrong-Helouvry (ICRA 1994), as tabulated in the
 Robotics Toolbox ``Puma560`` (standard DH); masses and inertias from Armstrong, Khatib &
 Burdick (1986). SI units throughout. The URDF files in ``urdf/`` are generated from this
-module by :mod:`puma_control.model.puma_urdf`, and the test suite checks that the committed
+module by :mod:`puma_control.robots.puma_urdf`, and the test suite checks that the committed
 files are what the generator produces.
 
 Conventions (standard Denavit-Hartenberg): link frame ``i`` is fixed to link ``i`` at its far

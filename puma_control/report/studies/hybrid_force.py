@@ -1,6 +1,6 @@
 """The hybrid motion/force study (report Figs. 35-37) and the force-damping stability sweep.
 
-Setup: :func:`~puma_control.scenarios.force_control.force_study_setup` (the parallel study's
+Setup: :func:`~puma_control.report.studies.force_control.force_study_setup` (the parallel study's
 start, spring wall and approach along +x). :class:`~puma_control.controllers.hybrid_force.HybridForceMotion`
 with the report's constraint frame ``R = [[0, 0, -1], [-1, 0, 0], [0, 1, 0]]``,
 ``S_p = diag(1, 1, 0)``, ``S_f = diag(0, 0, 1)`` (``Omega_f = diag(1, 0, 0)``: force along
@@ -32,14 +32,14 @@ from scipy.linalg import expm
 
 from puma_control.analysis.force_figures import force_tracking_figure, normalised_errors_figure, stability_sweep_figure
 from puma_control.controllers.hybrid_force import HybridForceMotion
-from puma_control.controllers.task_space import task_space_dynamics
-from puma_control.controllers.task_space_control import position_inverse_kinematics
+from puma_control.model.task_space import task_space_dynamics
+from puma_control.model.kinematics import position_inverse_kinematics
 from puma_control.environment import SpringWall
 from puma_control.errors import SimulationDivergedError
-from puma_control.model.loaders import load_puma
-from puma_control.scenarios.common import timed
-from puma_control.scenarios.force_control import DT, PUSH_DIRECTION, force_study_setup
-from puma_control.scenarios.registry import ScenarioRun, scenario
+from puma_control.robots.puma560 import load_puma
+from puma_control.report.setups import timed
+from puma_control.report.studies.force_control import DT, PUSH_DIRECTION, force_study_setup
+from puma_control.report.registry import ScenarioRun, scenario
 from puma_control.simulation.result import SimulationResult
 from puma_control.simulation.simulator import Simulator
 

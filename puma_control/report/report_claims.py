@@ -6,8 +6,8 @@ Every check reads this run's metrics only; thresholds are stated in the conditio
 from __future__ import annotations
 
 from puma_control.errors import UnknownNameError
-from puma_control.reproduce.claims import Claim, Metrics, Verdict
-from puma_control.reproduce.report import Table
+from puma_control.report.claims import Claim, Metrics, Verdict
+from puma_control.report.writer import Table
 
 
 def _ct_perfect(m: Metrics) -> Verdict:

@@ -4,7 +4,7 @@
 - ``ct-mismatched``: true-COM plant, planar controller model (Figs. 4-5).
 - ``ct-payload``: a 2 kg point mass at the flange that the controller's model does not know.
 
-All three follow :func:`~puma_control.scenarios.common.report_joint_trajectory` with
+All three follow :func:`~puma_control.report.setups.report_joint_trajectory` with
 ``Kp = 100 I``, ``Kd = 20 I`` (critically damped error dynamics, natural frequency 10 rad/s;
 the report does not give its gains), 1 ms RK4 steps and a 1 kHz controller.
 """
@@ -13,9 +13,9 @@ from __future__ import annotations
 
 from puma_control.analysis.figures import cartesian_path_figure, joint_error_figure, joint_tracking_figure
 from puma_control.controllers.computed_torque import ComputedTorque
-from puma_control.model.loaders import load_puma
-from puma_control.scenarios.common import desired_ee_path, joint_tracking_metrics, report_joint_trajectory, timed
-from puma_control.scenarios.registry import ScenarioRun, scenario
+from puma_control.robots.puma560 import load_puma
+from puma_control.report.setups import desired_ee_path, joint_tracking_metrics, report_joint_trajectory, timed
+from puma_control.report.registry import ScenarioRun, scenario
 from puma_control.simulation.simulator import Simulator
 
 KP = 100.0

@@ -48,7 +48,7 @@ class StudyOutcome:
 def run_study(name: str, quick: bool, out_dir: str) -> StudyOutcome:
     """Run one scenario and save its results into ``out_dir/results`` and its figures into
     ``out_dir/figures``. Safe to call in a worker process."""
-    from puma_control.scenarios import get_scenario
+    from puma_control.report.studies import get_scenario
 
     entry = get_scenario(name)
     outcome = StudyOutcome(name=name, summary=entry.summary)

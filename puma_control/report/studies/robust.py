@@ -2,12 +2,12 @@
 
 Setup: the 3-DOF PUMA with the true centre-of-mass positions as the plant, the planar-COM
 model as the controller's model, the shared joint trajectory
-(:func:`~puma_control.scenarios.common.report_joint_trajectory`), 1 ms RK4 steps, a 1 kHz
+(:func:`~puma_control.report.setups.report_joint_trajectory`), 1 ms RK4 steps, a 1 kHz
 controller, and a constant force on the end-effector along all three axes of the
 end-effector frame (:class:`~puma_control.environment.wrench.AppliedWrench`, ``frame="ee"``).
 The controller (:class:`~puma_control.controllers.sliding_robust.SlidingRobust`) uses the
 report's ``Λ = 50 I`` [1/s] and ``η = 1`` [rad/s²], and a bound designed for forces up to
-``d_max = 200`` N per axis (:class:`~puma_control.controllers.disturbance_bound.
+``d_max = 200`` N per axis (:class:`~puma_control.model.disturbance_bound.
 EndEffectorForceBound` on the controller's model): constant (its maximum over the ranges of
 joints 2 and 3) or state-varying.
 
@@ -46,13 +46,14 @@ import numpy as np
 from puma_control.analysis.figures import cartesian_path_figure, joint_tracking_figure, time_series_figure
 from puma_control.analysis.sliding_figures import bound_surface_figure, joint_comparison_figure, sliding_surface_figure
 from puma_control.controllers.computed_torque import ComputedTorque
-from puma_control.controllers.disturbance_bound import EndEffectorForceBound, bound_on_grid, maximum_bound
-from puma_control.controllers.sliding_robust import SlidingRobust, boundary_layer_statistics
+from puma_control.model.disturbance_bound import EndEffectorForceBound, bound_on_grid, maximum_bound
+from puma_control.analysis.boundary_layer import boundary_layer_statistics
+from puma_control.controllers.sliding_robust import SlidingRobust
 from puma_control.environment.wrench import AppliedWrench
-from puma_control.model.loaders import load_puma
-from puma_control.scenarios.common import desired_ee_path, joint_tracking_metrics, report_joint_trajectory, timed
-from puma_control.scenarios.computed_torque import KD, KP
-from puma_control.scenarios.registry import ScenarioRun, scenario
+from puma_control.robots.puma560 import load_puma
+from puma_control.report.setups import desired_ee_path, joint_tracking_metrics, report_joint_trajectory, timed
+from puma_control.report.studies.computed_torque import KD, KP
+from puma_control.report.registry import ScenarioRun, scenario
 from puma_control.simulation.simulator import Simulator
 from puma_control.trajectories import Constant
 
