@@ -32,9 +32,9 @@ from puma_control.controllers import (
     SlidingRobust,
     TaskSpaceImpedance,
 )
-from puma_control.trajectories import Constant
 from puma_control.report.setups import report_joint_trajectory
 from puma_control.simulation import Simulator
+from puma_control.trajectories import Constant
 
 
 def per_call_times(function: Callable[[], object], calls: int, repeats: int) -> np.ndarray:
@@ -57,11 +57,28 @@ def task_space_factories(model, q):
     return {
         "impedance": lambda: TaskSpaceImpedance(model, hold, stiffness=[100.0, 1000.0, 1000.0], damping=50.0),
         "parallel_force": lambda: ParallelForceMotion(
-            model, hold, 25.0, inertia=20.0, damping=50.0, stiffness=500.0, filter_inertia=20.0, filter_damping=95.0, force_direction=push
+            model,
+            hold,
+            25.0,
+            inertia=20.0,
+            damping=50.0,
+            stiffness=500.0,
+            filter_inertia=20.0,
+            filter_damping=95.0,
+            force_direction=push,
         ),
         "hybrid_force": lambda: HybridForceMotion(
-            model, hold, 25.0, position_selection=[1, 1, 0], force_selection=[0, 0, 1],
-            rotation=[[0, 0, -1], [-1, 0, 0], [0, 1, 0]], kp=500.0, kd=50.0, kf=30.0, kdf=100.0, force_direction=push,
+            model,
+            hold,
+            25.0,
+            position_selection=[1, 1, 0],
+            force_selection=[0, 0, 1],
+            rotation=[[0, 0, -1], [-1, 0, 0], [0, 1, 0]],
+            kp=500.0,
+            kd=50.0,
+            kf=30.0,
+            kdf=100.0,
+            force_direction=push,
         ),
     }
 
@@ -70,10 +87,18 @@ def controller_factories(model, reference):
     """Joint-space controllers to time, name -> zero-argument constructor."""
     return {
         "computed_torque": lambda: ComputedTorque(model, reference, kp=100.0, kd=20.0),
-        "sliding_adaptive (30 parameters)": lambda: SlidingAdaptive(model, reference, k=10.0, lam=10.0, adaptation_gain=1000.0),
-        "sliding_adaptive (base parameters)": lambda: SlidingAdaptive(model, reference, k=10.0, lam=10.0, adaptation_gain=1000.0, base_parameters=True),
-        "sliding_robust (constant F)": lambda: SlidingRobust(model, reference, np.array([80.0, 75.0, 350.0]), lam=50.0, eta=1.0),
-        "sliding_robust (state-varying F)": lambda: SlidingRobust(model, reference, EndEffectorForceBound(model, 200.0), lam=50.0, eta=1.0),
+        "sliding_adaptive (30 parameters)": lambda: SlidingAdaptive(
+            model, reference, k=10.0, lam=10.0, adaptation_gain=1000.0
+        ),
+        "sliding_adaptive (base parameters)": lambda: SlidingAdaptive(
+            model, reference, k=10.0, lam=10.0, adaptation_gain=1000.0, base_parameters=True
+        ),
+        "sliding_robust (constant F)": lambda: SlidingRobust(
+            model, reference, np.array([80.0, 75.0, 350.0]), lam=50.0, eta=1.0
+        ),
+        "sliding_robust (state-varying F)": lambda: SlidingRobust(
+            model, reference, EndEffectorForceBound(model, 200.0), lam=50.0, eta=1.0
+        ),
     }
 
 
@@ -102,7 +127,9 @@ def main() -> None:
         # Increasing times that stay on the trajectory for every call (stateful controllers
         # reject going back in time).
         clock = itertools.count(0.0, reference.t_end / (args.calls * (args.repeats + 2)))
-        rows[f"{name}.update"] = per_call_times(lambda: controller.update(next(clock), measurement), args.calls, args.repeats)
+        rows[f"{name}.update"] = per_call_times(
+            lambda c=controller, k=clock: c.update(next(k), measurement), args.calls, args.repeats
+        )
 
     # Whole closed loop: 1 ms RK4 steps (4 ABA calls each) with computed torque at 1 kHz.
     plant = load_puma("true")

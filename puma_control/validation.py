@@ -29,8 +29,7 @@ def as_vector(value: object, size: int, name: str) -> np.ndarray:
         raise InvalidInputError(f"{name} must be a numeric array of shape ({size},): {exc}") from None
     if array.shape != (size,):
         raise InvalidInputError(
-            f"{name} must have shape ({size},), got shape {array.shape}; "
-            f"pass one value per degree of freedom"
+            f"{name} must have shape ({size},), got shape {array.shape}; pass one value per degree of freedom"
         )
     if not np.isfinite(array).all():
         bad = np.flatnonzero(~np.isfinite(array)).tolist()

@@ -16,7 +16,12 @@ def test_scalars_and_vectors_broadcast_to_diagonal_matrices():
 
 @pytest.mark.parametrize(
     "value, message",
-    [([1.0, 2.0], "scalar, a vector of 3"), ([[1, 2, 0], [0, 1, 0], [0, 0, 1]], "symmetric"), (-1.0, "positive definite"), (np.nan, "NaN")],
+    [
+        ([1.0, 2.0], "scalar, a vector of 3"),
+        ([[1, 2, 0], [0, 1, 0], [0, 0, 1]], "symmetric"),
+        (-1.0, "positive definite"),
+        (np.nan, "NaN"),
+    ],
 )
 def test_bad_gains_are_rejected_with_the_reason(value, message):
     with pytest.raises(GainError, match=message):

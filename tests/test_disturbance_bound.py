@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from puma_control import load_puma
-from puma_control.model.disturbance_bound import EndEffectorForceBound, bound_on_grid, maximum_bound
 from puma_control.errors import InvalidInputError, UnknownNameError
+from puma_control.model.disturbance_bound import EndEffectorForceBound, bound_on_grid, maximum_bound
 
 D_MAX = 200.0  # [N]
 VERTICES = np.array(list(itertools.product((-1.0, 1.0), repeat=3)))

@@ -440,7 +440,7 @@ def test_prescribed_force_wall_delivers_a_step_across_a_gap():
     wall = PrescribedForceWall([0.0, 0.0, -5e-3], normal, Step(0.5, 0.0, 20.0), name="floor")
     ee = ee_state([0.0, 0.0, 0.0])
     ts, states = rk4(wall_derivative(wall, ee), wall.initial_state(), 0.0, 4.0, 1e-3)
-    forces = np.array([wall.log(t, ee, s)["force"] for t, s in zip(ts, states)])
+    forces = np.array([wall.log(t, ee, s)["force"] for t, s in zip(ts, states, strict=False)])
     assert np.all(forces >= 0.0)
     assert forces[: int(0.5 / 1e-3)].max() == 0.0
     assert forces.max() > 20.0  # it did strike the end-effector

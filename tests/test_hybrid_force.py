@@ -12,9 +12,9 @@ import pytest
 from puma_control import load_puma
 from puma_control.controllers.base import Measurement
 from puma_control.controllers.hybrid_force import HybridForceMotion, selection_projectors
-from puma_control.model.task_space import task_space_dynamics
 from puma_control.environment import AppliedWrench
 from puma_control.errors import GainError, InvalidInputError
+from puma_control.model.task_space import task_space_dynamics
 from puma_control.report.studies.force_control import PUSH_DIRECTION, force_study_setup
 from puma_control.report.studies.hybrid_force import (
     FORCE_SELECTION,

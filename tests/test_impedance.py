@@ -12,8 +12,8 @@ from puma_control import load_puma
 from puma_control.analysis.metrics import step_response
 from puma_control.controllers.base import Measurement
 from puma_control.controllers.impedance import TaskSpaceImpedance
-from puma_control.model.task_space import task_space_dynamics
 from puma_control.errors import GainError, InvalidInputError, UnknownNameError
+from puma_control.model.task_space import task_space_dynamics
 from puma_control.report.studies.impedance import (
     DAMPING,
     LINEAR_CHECK_CONFIGURATION,

@@ -40,9 +40,7 @@ DT = 1e-3  # sampling step of the "measured" responses, in [s]
 def second_order_step(t, zeta, wn):
     """Unit step response of wn^2 / (s^2 + 2 zeta wn s + wn^2), 0 < zeta < 1, t >= 0."""
     wd = wn * np.sqrt(1.0 - zeta**2)
-    return 1.0 - np.exp(-zeta * wn * t) * (
-        np.cos(wd * t) + zeta / np.sqrt(1.0 - zeta**2) * np.sin(wd * t)
-    )
+    return 1.0 - np.exp(-zeta * wn * t) * (np.cos(wd * t) + zeta / np.sqrt(1.0 - zeta**2) * np.sin(wd * t))
 
 
 def exact_settling_time(response, band, t_end, grid_step=1e-5):
@@ -108,18 +106,12 @@ def test_tracking_errors_of_a_circle_around_an_offset():
     t = np.linspace(0.0, 2.0, 2001)  # two periods of 1 s; the grid hits the sine's peaks
     desired = np.column_stack([np.cos(t), np.sin(t), 0.5 + 0.1 * t])
     phase = 2 * np.pi * t
-    error = np.column_stack(
-        [amplitude * np.sin(phase), amplitude * np.cos(phase), np.full_like(t, offset)]
-    )
+    error = np.column_stack([amplitude * np.sin(phase), amplitude * np.cos(phase), np.full_like(t, offset)])
     result = tracking_errors(t, desired + error, desired)
     assert isinstance(result, TrackingErrors)
     root_half = amplitude / np.sqrt(2.0)
-    np.testing.assert_allclose(
-        result.rms, [root_half, root_half, abs(offset)], atol=ROUND_OFF_TOL
-    )
-    np.testing.assert_allclose(
-        result.max_abs, [amplitude, amplitude, abs(offset)], atol=ROUND_OFF_TOL
-    )
+    np.testing.assert_allclose(result.rms, [root_half, root_half, abs(offset)], atol=ROUND_OFF_TOL)
+    np.testing.assert_allclose(result.max_abs, [amplitude, amplitude, abs(offset)], atol=ROUND_OFF_TOL)
     radius = np.hypot(amplitude, offset)
     assert result.rms_overall == pytest.approx(radius / np.sqrt(3.0), abs=ROUND_OFF_TOL)
     assert result.max_abs_overall == pytest.approx(amplitude, abs=ROUND_OFF_TOL)
@@ -191,9 +183,7 @@ def test_first_order_rise_and_settling_time(rise_band, expected_over_T):
     # y = 1 - exp(-t/T) reaches the level a at t = -T ln(1 - a).
     time_constant = 0.4
     t = np.arange(0.0, 12 * time_constant, DT)
-    m = step_response(
-        t, 1.0 - np.exp(-t / time_constant), t_step=0.0, y_final=1.0, rise_band=rise_band
-    )
+    m = step_response(t, 1.0 - np.exp(-t / time_constant), t_step=0.0, y_final=1.0, rise_band=rise_band)
     assert m.rise_time == pytest.approx(time_constant * expected_over_T, abs=CROSSING_TOL)
     assert m.settling_time == pytest.approx(time_constant * np.log(50.0), abs=CROSSING_TOL)
     assert m.overshoot == 0.0
@@ -238,21 +228,15 @@ def test_steady_state_error_uses_only_the_window():
     assert steady_state_error(t, y, 0.2, window=2.0) == pytest.approx(0.0, abs=ROUND_OFF_TOL)
     assert steady_state_error(t, y, 0.2, window=1.0) == pytest.approx(0.0, abs=ROUND_OFF_TOL)
     # Window start mid-ramp (t = 7.95 s, error 0.1): a triangle of area 0.05 * 0.1 / 2.
-    assert steady_state_error(t, y, 0.2, window=2.05) == pytest.approx(
-        0.0025 / 2.05, abs=ROUND_OFF_TOL
-    )
+    assert steady_state_error(t, y, 0.2, window=2.05) == pytest.approx(0.0025 / 2.05, abs=ROUND_OFF_TOL)
     # Over the last 4 s: 1.9 s with error 0.2, the 0.1 s ramp (mean 0.1), 2 s with error 0.
-    assert steady_state_error(t, y, 0.2, window=4.0) == pytest.approx(
-        (1.9 * 0.2 + 0.1 * 0.1) / 4.0, abs=ROUND_OFF_TOL
-    )
+    assert steady_state_error(t, y, 0.2, window=4.0) == pytest.approx((1.9 * 0.2 + 0.1 * 0.1) / 4.0, abs=ROUND_OFF_TOL)
 
 
 def test_steady_state_error_per_column_with_a_reference_per_column():
     t = np.linspace(0.0, 1.0, 101)
     y = np.column_stack([np.full_like(t, 0.9), np.full_like(t, -0.4)])
-    np.testing.assert_allclose(
-        steady_state_error(t, y, [1.0, -0.5]), [0.1, -0.1], atol=ROUND_OFF_TOL
-    )
+    np.testing.assert_allclose(steady_state_error(t, y, [1.0, -0.5]), [0.1, -0.1], atol=ROUND_OFF_TOL)
     np.testing.assert_allclose(steady_state_error(t, y, y + 0.01), [0.01, 0.01], atol=ROUND_OFF_TOL)
 
 

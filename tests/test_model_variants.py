@@ -19,7 +19,9 @@ def test_point_payload_adds_its_gravity_and_inertia_through_the_flange_jacobian(
     for _ in range(5):
         q = rng.uniform(-2, 2, 3)
         linear = base.frame_jacobian(q)[:3]
-        np.testing.assert_allclose(payload.gravity(q) - base.gravity(q), -linear.T @ (2.0 * base.gravity_vector), atol=TOL)
+        np.testing.assert_allclose(
+            payload.gravity(q) - base.gravity(q), -linear.T @ (2.0 * base.gravity_vector), atol=TOL
+        )
         np.testing.assert_allclose(payload.mass_matrix(q) - base.mass_matrix(q), 2.0 * linear.T @ linear, atol=TOL)
     assert payload.metadata["payload"]["mass"] == 2.0
     assert payload.body_masses.sum() == pytest.approx(base.body_masses.sum() + 2.0)
@@ -33,7 +35,9 @@ def test_payload_on_full_arm_then_locked_equals_payload_on_locked_arm(tmp_path):
     rng = np.random.default_rng(8)
     for _ in range(5):
         q, v, a = rng.uniform(-2, 2, (3, 3))
-        np.testing.assert_allclose(locked_after.inverse_dynamics(q, v, a), locked_before.inverse_dynamics(q, v, a), atol=TOL)
+        np.testing.assert_allclose(
+            locked_after.inverse_dynamics(q, v, a), locked_before.inverse_dynamics(q, v, a), atol=TOL
+        )
 
 
 @pytest.mark.parametrize("variant", ["true", "planar"])
@@ -56,9 +60,13 @@ def test_perturbed_factors_are_bounded_seeded_and_keep_the_coms():
     factors = one.metadata["perturbation"]
     for key in ("mass_factors", "inertia_factors"):
         assert all(0.8 <= f <= 1.2 for f in factors[key])
-    for body, (b, p) in enumerate(zip(base.pinocchio_model.inertias[1:], one.pinocchio_model.inertias[1:])):
+    for body, (b, p) in enumerate(
+        zip(base.pinocchio_model.inertias[1:], one.pinocchio_model.inertias[1:], strict=False)
+    ):
         assert p.mass == pytest.approx(b.mass * factors["mass_factors"][body], rel=1e-14)
-        np.testing.assert_allclose(np.array(p.inertia), np.array(b.inertia) * factors["inertia_factors"][body], rtol=1e-14)
+        np.testing.assert_allclose(
+            np.array(p.inertia), np.array(b.inertia) * factors["inertia_factors"][body], rtol=1e-14
+        )
         if b.mass > 0:
             np.testing.assert_allclose(p.lever, b.lever, atol=1e-15)
     with pytest.raises(InvalidInputError):

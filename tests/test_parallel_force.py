@@ -11,10 +11,10 @@ import pytest
 from puma_control import load_puma
 from puma_control.controllers.base import Measurement
 from puma_control.controllers.parallel_force import ParallelForceMotion
-from puma_control.model.task_space import task_space_dynamics
 from puma_control.controllers.task_space_base import force_reference
 from puma_control.environment import Steps
 from puma_control.errors import GainError, InvalidInputError
+from puma_control.model.task_space import task_space_dynamics
 from puma_control.trajectories import Constant, MinimumJerk
 
 GAINS = {"inertia": 20.0, "damping": 50.0, "stiffness": 500.0, "filter_inertia": 20.0, "filter_damping": 95.0}

@@ -75,23 +75,31 @@ def test_forward_dynamics_external_force_enters_through_jacobian(model):
     for q, v, a in _states(model):
         wrench = rng.normal(0.0, 10.0, 6)
         tau = model.inverse_dynamics(q, v, a)
-        expected = np.linalg.solve(model.mass_matrix(q), tau + model.frame_jacobian(q).T @ wrench - model.nonlinear_effects(q, v))
+        expected = np.linalg.solve(
+            model.mass_matrix(q), tau + model.frame_jacobian(q).T @ wrench - model.nonlinear_effects(q, v)
+        )
         np.testing.assert_allclose(model.forward_dynamics(q, v, tau, f_ext=wrench), expected, atol=1e-8)
         force_only = model.forward_dynamics(q, v, tau, f_ext=wrench[:3])
-        np.testing.assert_allclose(force_only, model.forward_dynamics(q, v, tau, f_ext=np.r_[wrench[:3], 0, 0, 0]), atol=1e-12)
+        np.testing.assert_allclose(
+            force_only, model.forward_dynamics(q, v, tau, f_ext=np.r_[wrench[:3], 0, 0, 0]), atol=1e-12
+        )
 
 
 def test_regressor_times_parameters_is_rnea(model):
     parameters = model.parameters()
     for q, v, a in _states(model):
-        np.testing.assert_allclose(model.regressor(q, v, a) @ parameters, model.inverse_dynamics(q, v, a), atol=IDENTITY_TOL)
+        np.testing.assert_allclose(
+            model.regressor(q, v, a) @ parameters, model.inverse_dynamics(q, v, a), atol=IDENTITY_TOL
+        )
 
 
 def test_with_parameters_is_linear_in_parameters(model):
     doubled = model.with_parameters(2.0 * model.parameters())
     same = model.with_parameters(model.parameters())
     for q, v, a in _states(model):
-        np.testing.assert_allclose(doubled.inverse_dynamics(q, v, a), 2.0 * model.inverse_dynamics(q, v, a), atol=IDENTITY_TOL)
+        np.testing.assert_allclose(
+            doubled.inverse_dynamics(q, v, a), 2.0 * model.inverse_dynamics(q, v, a), atol=IDENTITY_TOL
+        )
         np.testing.assert_allclose(same.inverse_dynamics(q, v, a), model.inverse_dynamics(q, v, a), atol=IDENTITY_TOL)
 
 
@@ -105,7 +113,9 @@ def test_mass_matrix_derivative_minus_twice_coriolis_is_skew(model):
 def _rotation_log(rotation):
     """Rotation vector of a rotation matrix (independent of Pinocchio's log3)."""
     angle = np.arccos(np.clip((np.trace(rotation) - 1.0) / 2.0, -1.0, 1.0))
-    axis_times_sin = 0.5 * np.array([rotation[2, 1] - rotation[1, 2], rotation[0, 2] - rotation[2, 0], rotation[1, 0] - rotation[0, 1]])
+    axis_times_sin = 0.5 * np.array(
+        [rotation[2, 1] - rotation[1, 2], rotation[0, 2] - rotation[2, 0], rotation[1, 0] - rotation[0, 1]]
+    )
     return axis_times_sin if angle < 1e-12 else axis_times_sin * angle / np.sin(angle)
 
 
@@ -130,7 +140,9 @@ def test_frame_velocity_is_jacobian_times_v(model):
 
 def test_jacobian_dot_v_matches_finite_differences(model):
     for q, v, _ in _states(model):
-        expected = (model.frame_jacobian(q + FD_STEP * v) @ v - model.frame_jacobian(q - FD_STEP * v) @ v) / (2 * FD_STEP)
+        expected = (model.frame_jacobian(q + FD_STEP * v) @ v - model.frame_jacobian(q - FD_STEP * v) @ v) / (
+            2 * FD_STEP
+        )
         np.testing.assert_allclose(model.frame_jacobian_dot_v(q, v), expected, atol=FD_TOL)
 
 
@@ -139,7 +151,7 @@ def test_results_are_fresh_arrays(model):
     mass, jacobian, tau = model.mass_matrix(q1), model.frame_jacobian(q1), model.inverse_dynamics(q1, v1, a1)
     kept = mass.copy(), jacobian.copy(), tau.copy()
     model.mass_matrix(q2), model.frame_jacobian(q2), model.inverse_dynamics(q2, v2, a2)
-    for before, after in zip(kept, (mass, jacobian, tau)):
+    for before, after in zip(kept, (mass, jacobian, tau), strict=False):
         np.testing.assert_array_equal(before, after)
 
 
@@ -153,7 +165,7 @@ def test_energy_balance_of_free_motion(model):
     def potential(q):
         # Independent of any energy routine: V(q) - V(0) = integral of g(s q) . q over s in [0, 1],
         # since dV/dq = g(q).
-        return sum(w * model.gravity(s * q) @ q for s, w in zip(nodes, weights))
+        return sum(w * model.gravity(s * q) @ q for s, w in zip(nodes, weights, strict=False))
 
     def energy(state):
         qs, vs = state[: model.nq], state[model.nq :]

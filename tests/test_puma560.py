@@ -7,9 +7,9 @@ import pinocchio as pin
 import pytest
 
 from puma_control import load_puma, puma_configuration
-from puma_control.robots.puma_urdf import URDF_FILENAMES, puma_urdf_string
 from puma_control.model.urdf_io import check_urdf_file
 from puma_control.robots.puma560 import puma_urdf_path, urdf_directory
+from puma_control.robots.puma_urdf import URDF_FILENAMES, puma_urdf_string
 
 # Typed from reference/puma560_parameters.md, independently of the package's table.
 DH = [  # d, a, alpha
@@ -37,7 +37,7 @@ def dh_transform(theta, d, a, alpha):
 
 def dh_chain(q, upto=6):
     transform = np.eye(4)
-    for theta, (d, a, alpha) in zip(q[:upto], DH[:upto]):
+    for theta, (d, a, alpha) in zip(q[:upto], DH[:upto], strict=False):
         transform = transform @ dh_transform(theta, d, a, alpha)
     return transform
 
@@ -71,7 +71,7 @@ def test_l_pose_geometry():
 
 
 def test_gravity_direction_and_masses(puma_models):
-    for (variant, wrist), model in puma_models.items():
+    for (_variant, _wrist), model in puma_models.items():
         np.testing.assert_allclose(model.gravity_vector, [0.0, 0.0, -9.81])
         assert model.body_masses.sum() == pytest.approx(sum(MASSES), abs=1e-12)
 
@@ -91,7 +91,7 @@ def test_planar_and_true_differ_exactly_where_the_parameter_file_says():
         1: np.array([0.0, 0.0, 0.15005 - 0.2275]),
         2: np.array([0.0, 0.0 - (-0.0141), 0.0]),
     }
-    for link, (t, p) in enumerate(zip(true_inertias, planar_inertias)):
+    for link, (t, p) in enumerate(zip(true_inertias, planar_inertias, strict=False)):
         assert t.mass == p.mass
         np.testing.assert_array_equal(np.array(t.inertia), np.array(p.inertia))  # about the COM
         change = expected_com_change.get(link, np.zeros(3))
@@ -135,7 +135,9 @@ def test_locked_wrist_keeps_its_mass_on_link3(puma_models):
             # With the wrist held at zero, the reduced arm is the full arm's top-left block and
             # the first three joint torques.
             np.testing.assert_allclose(reduced.mass_matrix(q3), full.mass_matrix(q6)[:3, :3], atol=1e-12)
-            np.testing.assert_allclose(reduced.inverse_dynamics(q3, v3, a3), full.inverse_dynamics(q6, v6, a6)[:3], atol=1e-10)
+            np.testing.assert_allclose(
+                reduced.inverse_dynamics(q3, v3, a3), full.inverse_dynamics(q6, v6, a6)[:3], atol=1e-10
+            )
 
 
 @pytest.mark.parametrize("variant", ["true", "planar"])

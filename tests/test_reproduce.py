@@ -59,7 +59,9 @@ def test_every_study_saved_loadable_results(reproduction):
 def test_a_failing_guaranteed_claim_makes_the_command_fail(tmp_path, monkeypatch, capsys):
     from puma_control.report import Claim, Verdict, reproduction
 
-    failing = Claim("X1", "test", "a guarantee that does not hold", "-", lambda m: Verdict("1", "0 < 0", False), guaranteed=True)
+    failing = Claim(
+        "X1", "test", "a guarantee that does not hold", "-", lambda m: Verdict("1", "0 < 0", False), guaranteed=True
+    )
     monkeypatch.setattr(reproduction, "STUDIES", ("ct-matched",))
     monkeypatch.setattr(reproduction, "REPORT_CLAIMS", [failing])
     assert main(["reproduce", "--quick", "--jobs", "1", "--out", str(tmp_path)]) == 1

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from puma_control.cli import main
-from puma_control.report.studies import get_scenario, scenarios
 from puma_control.report.setups import report_joint_trajectory
+from puma_control.report.studies import get_scenario, scenarios
 from puma_control.report.studies.computed_torque import run_computed_torque
 
 MATCHED_RMS_LIMIT = 1e-4  # [rad], the bar for "perfect tracking"
@@ -70,7 +70,11 @@ def test_registry_and_cli_run_write_results_metrics_and_figures(tmp_path, capsys
     assert (folder / "ct-mismatched__main.npz").is_file()
     saved = json.loads((folder / "ct-mismatched__metrics.json").read_text())
     assert saved["metrics"]["rms_error_joints_rad"] > 0
-    assert sorted(p.name for p in folder.glob("*.png")) == ["ct_mismatched_errors.png", "fig04_ct_mismatched_joints.png", "fig05_ct_mismatched_cartesian.png"]
+    assert sorted(p.name for p in folder.glob("*.png")) == [
+        "ct_mismatched_errors.png",
+        "fig04_ct_mismatched_joints.png",
+        "fig05_ct_mismatched_cartesian.png",
+    ]
 
 
 def test_unknown_scenario_is_a_clear_error(capsys):

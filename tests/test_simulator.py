@@ -8,6 +8,7 @@ import pytest
 from puma_control import load_puma
 from puma_control.controllers import ComputedTorque, Controller, Measurement
 from puma_control.errors import InvalidInputError, SimulationDivergedError
+from puma_control.robots import puma_armature, puma_friction
 from puma_control.simulation import (
     MeasurementNoise,
     PlantEffects,
@@ -16,7 +17,6 @@ from puma_control.simulation import (
     rk4_step,
     semi_implicit_euler_step,
 )
-from puma_control.robots import puma_armature, puma_friction
 from puma_control.trajectories import Constant, MinimumJerk
 
 
@@ -49,7 +49,7 @@ class JointPD:
 def _oscillator_error(step, dt, t_end=2.0, omega=3.0):
     """Largest state error over [0, t_end] of y'' = -omega^2 y, y(0) = 1, y'(0) = 0, whose
     solution is (cos(omega t), -omega sin(omega t))."""
-    derivative = lambda t, y: np.array([y[1], -omega**2 * y[0]])  # noqa: E731
+    derivative = lambda t, y: np.array([y[1], -(omega**2) * y[0]])  # noqa: E731
     y, worst = np.array([1.0, 0.0]), 0.0
     for k in range(1, int(round(t_end / dt)) + 1):
         y = step(derivative, (k - 1) * dt, y, dt, 1)
@@ -100,10 +100,12 @@ def test_free_fall_conserves_energy_and_friction_dissipates_it():
     q0 = np.array([0.2, 0.9, -2.5])
 
     def energy(result):
-        kinetic = np.array([0.5 * v @ plant.mass_matrix(q) @ v for q, v in zip(result.q, result.v)])
+        kinetic = np.array([0.5 * v @ plant.mass_matrix(q) @ v for q, v in zip(result.q, result.v, strict=False)])
         nodes, weights = np.polynomial.legendre.leggauss(30)
         nodes, weights = 0.5 * (nodes + 1), 0.5 * weights
-        potential = np.array([sum(w * plant.gravity(s * q) @ q for s, w in zip(nodes, weights)) for q in result.q])
+        potential = np.array(
+            [sum(w * plant.gravity(s * q) @ q for s, w in zip(nodes, weights, strict=False)) for q in result.q]
+        )
         return kinetic + potential
 
     free = Simulator(plant, ZeroTorque(), dt=1e-3).run(1.0, q0=q0)
@@ -132,7 +134,9 @@ def test_torque_limits_clip_the_applied_torque():
     plant = load_puma()
     limit = np.array([5.0, 5.0, 5.0])
     controller = JointPD(plant, np.array([1.0, 1.0, -2.0]), kp=500.0, kd=10.0)
-    result = Simulator(plant, controller, effects=PlantEffects(torque_limit=limit)).run(0.2, q0=np.array([0.0, 0.5, -2.5]))
+    result = Simulator(plant, controller, effects=PlantEffects(torque_limit=limit)).run(
+        0.2, q0=np.array([0.0, 0.5, -2.5])
+    )
     assert np.abs(result.tau).max() <= 5.0 + 1e-12
     assert np.abs(result.tau_command).max() > 5.0
 
@@ -140,7 +144,12 @@ def test_torque_limits_clip_the_applied_torque():
 def test_noise_is_seeded_and_delay_shifts_measurements():
     plant = load_puma()
     q0 = np.array([0.0, 0.8, -2.8])
-    noisy = lambda seed: Simulator(plant, JointPD(plant, q0, 50.0, 10.0), effects=PlantEffects(noise=MeasurementNoise(q_std=1e-3, seed=seed)))  # noqa: E731
+
+    def noisy(seed):
+        return Simulator(
+            plant, JointPD(plant, q0, 50.0, 10.0), effects=PlantEffects(noise=MeasurementNoise(q_std=1e-3, seed=seed))
+        )
+
     a, b, c = (noisy(s).run(0.1, q0=q0) for s in (1, 1, 2))
     np.testing.assert_array_equal(a.tau, b.tau)
     assert not np.array_equal(a.tau, c.tau)

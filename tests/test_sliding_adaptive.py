@@ -9,12 +9,12 @@ from conftest import PUMA_CASES, random_state
 
 from puma_control import load_puma
 from puma_control.controllers.base import Measurement
-from puma_control.model.base_parameters import base_parameters
 from puma_control.controllers.sliding_adaptive import REGRESSOR_METHODS, SlidingAdaptive, slotine_li_regressor
 from puma_control.environment import AppliedWrench
 from puma_control.errors import GainError, InvalidInputError
-from puma_control.report.studies.adaptive import run_adaptive
+from puma_control.model.base_parameters import base_parameters
 from puma_control.report.setups import report_joint_trajectory
+from puma_control.report.studies.adaptive import run_adaptive
 from puma_control.simulation import Simulator
 
 IDENTITY_TOL = 1e-10  # [N m]: the identity is exact; torques are O(100) N m, round-off O(1e-13)

@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 from puma_control import load_puma
-from puma_control.controllers.base import Measurement
-from puma_control.model.disturbance_bound import EndEffectorForceBound
 from puma_control.analysis.boundary_layer import boundary_layer_statistics
+from puma_control.controllers.base import Measurement
 from puma_control.controllers.sliding_robust import SlidingRobust
 from puma_control.environment import AppliedWrench
 from puma_control.errors import GainError, InvalidInputError
+from puma_control.model.disturbance_bound import EndEffectorForceBound
 from puma_control.report.setups import report_joint_trajectory
 from puma_control.report.studies.robust import D_MAX, constant_bound
 from puma_control.simulation import Simulator

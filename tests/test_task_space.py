@@ -32,14 +32,20 @@ def test_square_position_task_matches_the_textbook_formulas(variant):
         coriolis_v = model.coriolis_matrix(q, v) @ v
         assert not ts.damped
         np.testing.assert_allclose(ts.inertia, j_inv.T @ mass @ j_inv, atol=TOL)
-        np.testing.assert_allclose(ts.coriolis_force, j_inv.T @ (coriolis_v - mass @ j_inv @ ts.jacobian_dot_v), atol=TOL)
+        np.testing.assert_allclose(
+            ts.coriolis_force, j_inv.T @ (coriolis_v - mass @ j_inv @ ts.jacobian_dot_v), atol=TOL
+        )
         np.testing.assert_allclose(ts.gravity_force, j_inv.T @ model.gravity(q), atol=TOL)
         np.testing.assert_allclose(ts.velocity, jacobian @ v, atol=TOL)
 
 
 @pytest.mark.parametrize(
     "make, task",
-    [(lambda: load_puma("true"), "position"), (lambda: load_puma("true", "free"), "pose"), (lambda: load_example_robot("panda"), "position")],
+    [
+        (lambda: load_puma("true"), "position"),
+        (lambda: load_puma("true", "free"), "pose"),
+        (lambda: load_example_robot("panda"), "position"),
+    ],
     ids=["puma3-position", "puma6-pose", "panda-position-redundant"],
 )
 def test_commanded_task_force_produces_the_commanded_task_acceleration(make, task):

@@ -149,9 +149,7 @@ def test_velocity_is_derivative_of_position(factory, seed: int) -> None:
     rng = np.random.default_rng(seed)
     traj, interval = factory(rng)
     for t in interior_times(rng, interval):
-        fd = (traj.evaluate(t + FD_STEP).position - traj.evaluate(t - FD_STEP).position) / (
-            2 * FD_STEP
-        )
+        fd = (traj.evaluate(t + FD_STEP).position - traj.evaluate(t - FD_STEP).position) / (2 * FD_STEP)
         np.testing.assert_allclose(traj.evaluate(t).velocity, fd, rtol=FD_TOL, atol=FD_TOL)
 
 
@@ -160,9 +158,7 @@ def test_acceleration_is_derivative_of_velocity(factory, seed: int) -> None:
     rng = np.random.default_rng(seed)
     traj, interval = factory(rng)
     for t in interior_times(rng, interval):
-        fd = (traj.evaluate(t + FD_STEP).velocity - traj.evaluate(t - FD_STEP).velocity) / (
-            2 * FD_STEP
-        )
+        fd = (traj.evaluate(t + FD_STEP).velocity - traj.evaluate(t - FD_STEP).velocity) / (2 * FD_STEP)
         np.testing.assert_allclose(traj.evaluate(t).acceleration, fd, rtol=FD_TOL, atol=FD_TOL)
 
 
@@ -175,7 +171,7 @@ def test_sample_equals_stacked_evaluate(factory, seed: int) -> None:
     rng.shuffle(t)  # sample must not rely on sorted times
     sampled = traj.sample(t)
     assert isinstance(sampled, TrajectoryPoint)
-    for field, name in zip(sampled, TrajectoryPoint._fields):
+    for field, name in zip(sampled, TrajectoryPoint._fields, strict=False):
         assert field.shape == (len(t), traj.dim), name
         stacked = np.stack([getattr(traj.evaluate(ti), name) for ti in t])
         np.testing.assert_allclose(field, stacked, rtol=EVAL_TOL, atol=EVAL_TOL, err_msg=name)
@@ -223,12 +219,12 @@ def test_results_are_fresh_arrays(factory) -> None:
         expected = [field.copy() for field in first]
         for field in first:
             field += 100.0
-        for field, value in zip(traj.evaluate(t), expected):
+        for field, value in zip(traj.evaluate(t), expected, strict=False):
             np.testing.assert_array_equal(field, value)
         sampled = traj.sample([t])
         for field in sampled:
             field += 100.0
-        for field, value in zip(traj.sample([t]), expected):
+        for field, value in zip(traj.sample([t]), expected, strict=False):
             np.testing.assert_array_equal(field[0], value)
 
 
@@ -261,7 +257,7 @@ def test_quintic_meets_boundary_conditions(seed: int) -> None:
     )
     assert (traj.t_start, traj.t_end, traj.dim) == (t0, t0 + T, n)
     for t, expected in [(t0, (p0, v0, a0)), (t0 + T, (p1, v1, a1))]:
-        for field, value in zip(traj.evaluate(t), expected):
+        for field, value in zip(traj.evaluate(t), expected, strict=False):
             np.testing.assert_allclose(field, value, rtol=0, atol=BOUNDARY_TOL)
     np.testing.assert_array_equal(traj.start, p0)
     np.testing.assert_array_equal(traj.goal, p1)
@@ -287,11 +283,9 @@ def test_quintic_holds_with_zero_velocity_even_if_boundary_velocity_is_not_zero(
 
 def test_quintic_boundary_scalars_broadcast() -> None:
     broadcast = Quintic([0.0, 0.0], [1.0, 1.0], 1.0, start_velocity=0.3, goal_acceleration=-1.0)
-    explicit = Quintic(
-        [0.0, 0.0], [1.0, 1.0], 1.0, start_velocity=[0.3, 0.3], goal_acceleration=[-1.0, -1.0]
-    )
+    explicit = Quintic([0.0, 0.0], [1.0, 1.0], 1.0, start_velocity=[0.3, 0.3], goal_acceleration=[-1.0, -1.0])
     t = np.linspace(0.0, 1.0, 11)
-    for a, b in zip(broadcast.sample(t), explicit.sample(t)):
+    for a, b in zip(broadcast.sample(t), explicit.sample(t), strict=False):
         np.testing.assert_array_equal(a, b)
 
 
@@ -309,7 +303,7 @@ def test_minimum_jerk_matches_closed_form(seed: int) -> None:
         delta / T * (30 * s**2 - 60 * s**3 + 30 * s**4),
         delta / T**2 * (60 * s - 180 * s**2 + 120 * s**3),
     )
-    for field, value in zip(traj.sample(t), expected):
+    for field, value in zip(traj.sample(t), expected, strict=False):
         np.testing.assert_allclose(field, value, rtol=EVAL_TOL, atol=EVAL_TOL)
     # Known landmarks: half way at mid-time with the peak speed 15/8 (p1 - p0) / T.
     mid = traj.evaluate(t0 + T / 2)
@@ -323,7 +317,7 @@ def test_minimum_jerk_is_the_rest_to_rest_quintic() -> None:
     quintic = Quintic(p0, p1, 2.0, t_start=0.5, start_velocity=0.0, goal_acceleration=0.0)
     assert isinstance(minimum_jerk, Quintic)
     t = np.linspace(0.0, 3.0, 31)
-    for a, b in zip(minimum_jerk.sample(t), quintic.sample(t)):
+    for a, b in zip(minimum_jerk.sample(t), quintic.sample(t), strict=False):
         np.testing.assert_array_equal(a, b)
 
 
@@ -342,9 +336,7 @@ def test_via_points_are_passed_exactly(seed: int) -> None:
         point = traj.evaluate(t)
         np.testing.assert_allclose(point.position, positions[i], rtol=0, atol=BOUNDARY_TOL)
         np.testing.assert_allclose(point.velocity, traj.knot_velocities[i], atol=BOUNDARY_TOL)
-        np.testing.assert_allclose(
-            point.acceleration, traj.knot_accelerations[i], atol=BOUNDARY_TOL
-        )
+        np.testing.assert_allclose(point.acceleration, traj.knot_accelerations[i], atol=BOUNDARY_TOL)
     for i in range(len(times) - 1):  # the start of each segment is its constant coefficient
         np.testing.assert_array_equal(traj.evaluate(times[i]).position, positions[i])
     for end in (0, -1):  # rest at the ends by default
@@ -354,9 +346,7 @@ def test_via_points_are_passed_exactly(seed: int) -> None:
 
 @pytest.mark.parametrize("seed", SEEDS)
 @pytest.mark.parametrize("given_derivatives", [False, True])
-def test_via_points_continuous_in_position_velocity_acceleration(
-    seed: int, given_derivatives: bool
-) -> None:
+def test_via_points_continuous_in_position_velocity_acceleration(seed: int, given_derivatives: bool) -> None:
     rng = np.random.default_rng(seed)
     times = random_via_times(rng, 6)
     positions = rng.uniform(-1, 1, (6, 2))
@@ -371,7 +361,7 @@ def test_via_points_continuous_in_position_velocity_acceleration(
     for t in times[1:-1]:
         left = traj.evaluate(t - CONTINUITY_EPS)
         right = traj.evaluate(t + CONTINUITY_EPS)
-        for a, b, name in zip(left, right, TrajectoryPoint._fields):
+        for a, b, name in zip(left, right, TrajectoryPoint._fields, strict=False):
             np.testing.assert_allclose(a, b, rtol=0, atol=CONTINUITY_TOL, err_msg=name)
     if given_derivatives:
         np.testing.assert_array_equal(traj.knot_velocities, derivatives["velocities"])
@@ -399,7 +389,7 @@ def test_two_via_points_are_minimum_jerk() -> None:
     via = QuinticViaPoints([0.5, 2.5], [[0.0, 1.0], [1.0, -1.0]])
     minimum_jerk = MinimumJerk([0.0, 1.0], [1.0, -1.0], 2.0, t_start=0.5)
     t = np.linspace(0.0, 3.0, 31)
-    for a, b in zip(via.sample(t), minimum_jerk.sample(t)):
+    for a, b in zip(via.sample(t), minimum_jerk.sample(t), strict=False):
         np.testing.assert_allclose(a, b, rtol=EVAL_TOL, atol=EVAL_TOL)
 
 
@@ -410,7 +400,7 @@ def test_via_points_do_not_alias_inputs() -> None:
     before = traj.sample(np.linspace(0, 2, 5))
     times[1] = 1.5
     positions[:] = 7.0
-    for a, b in zip(traj.sample(np.linspace(0, 2, 5)), before):
+    for a, b in zip(traj.sample(np.linspace(0, 2, 5)), before, strict=False):
         np.testing.assert_array_equal(a, b)
 
 
@@ -434,7 +424,7 @@ def test_sinusoid_matches_analytic_derivatives(seed: int) -> None:
         amplitude * omega * np.cos(angle),
         -amplitude * omega**2 * np.sin(angle),
     )
-    for field, value in zip(traj.sample(t), expected):
+    for field, value in zip(traj.sample(t), expected, strict=False):
         np.testing.assert_allclose(field, value, rtol=EVAL_TOL, atol=EVAL_TOL)
     before = traj.evaluate(t0 - 5.0)
     np.testing.assert_allclose(before.position, offset + amplitude * np.sin(phase), atol=EVAL_TOL)
@@ -453,7 +443,7 @@ def test_sinusoid_scalars_broadcast() -> None:
     broadcast = Sinusoid([0.0, 1.0, 2.0], 0.5, 2.0, 0.1)
     explicit = Sinusoid([0.0, 1.0, 2.0], [0.5] * 3, [2.0] * 3, [0.1] * 3)
     t = np.linspace(0.0, 2.0, 21)
-    for a, b in zip(broadcast.sample(t), explicit.sample(t)):
+    for a, b in zip(broadcast.sample(t), explicit.sample(t), strict=False):
         np.testing.assert_array_equal(a, b)
 
 
@@ -540,17 +530,11 @@ INVALID: dict[str, tuple[Callable[[], object], str]] = {
     ),
     "via_one_point": (lambda: QuinticViaPoints([0.0], [[0.0]]), "at least 2"),
     "via_times_2d": (lambda: QuinticViaPoints([[0.0, 1.0]], [[0.0], [1.0]]), "times"),
-    "via_positions_rows": (
-        lambda: QuinticViaPoints([0.0, 1.0], [[0.0], [1.0], [2.0]]), "positions"
-    ),
+    "via_positions_rows": (lambda: QuinticViaPoints([0.0, 1.0], [[0.0], [1.0], [2.0]]), "positions"),
     "via_positions_1d": (lambda: QuinticViaPoints([0.0, 1.0], [0.0, 1.0]), "positions"),
     "via_times_nan": (lambda: QuinticViaPoints([0.0, math.nan], [[0.0], [1.0]]), "times"),
-    "via_positions_inf": (
-        lambda: QuinticViaPoints([0.0, 1.0], [[0.0], [math.inf]]), "positions"
-    ),
-    "via_velocities_shape": (
-        lambda: QuinticViaPoints([0.0, 1.0], [[0.0], [1.0]], velocities=[0.0, 1.0]), "velocities"
-    ),
+    "via_positions_inf": (lambda: QuinticViaPoints([0.0, 1.0], [[0.0], [math.inf]]), "positions"),
+    "via_velocities_shape": (lambda: QuinticViaPoints([0.0, 1.0], [[0.0], [1.0]], velocities=[0.0, 1.0]), "velocities"),
     "via_accelerations_nan": (
         lambda: QuinticViaPoints([0.0, 1.0], [[0.0], [1.0]], accelerations=[[0.0], [math.nan]]),
         "accelerations",

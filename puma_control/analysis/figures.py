@@ -63,7 +63,7 @@ def cartesian_path_figure(desired: np.ndarray, actual: Mapping[str, np.ndarray],
     axis = figure.add_subplot(projection="3d")
     axis.plot(*desired.T, label="desired", **DESIRED_STYLE)
     colours = ["tab:red", "gold", "tab:blue", "tab:purple"]
-    for (label, path), colour in zip(actual.items(), colours):
+    for (label, path), colour in zip(actual.items(), colours, strict=False):
         axis.plot(*path.T, color=colour, label=label)
     axis.set_xlabel("x [m]")
     axis.set_ylabel("y [m]")
@@ -83,7 +83,7 @@ def time_series_figure(
     """Generic stacked panels: each ``(ylabel, {label: signal})`` against time ``t`` [s];
     an optional desired signal per panel is drawn green dashed."""
     figure, axes = stacked_axes(len(panels))
-    for index, (axis, (ylabel, signals)) in enumerate(zip(axes, panels)):
+    for index, (axis, (ylabel, signals)) in enumerate(zip(axes, panels, strict=False)):
         for label, signal in signals.items():
             axis.plot(t, signal, label=label)
         if desired is not None and desired[index] is not None:

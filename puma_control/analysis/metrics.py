@@ -179,9 +179,7 @@ def max_abs(x: object) -> float | np.ndarray:
     """
     array = _as_array(x, "x")
     if array.ndim == 0 or array.shape[0] == 0:
-        raise InvalidInputError(
-            f"x must have shape (N,) or (N, n) with N >= 1, got shape {array.shape}"
-        )
+        raise InvalidInputError(f"x must have shape (N,) or (N, n) with N >= 1, got shape {array.shape}")
     value = np.max(np.abs(array), axis=0)
     return float(value) if array.ndim == 1 else value
 
@@ -226,9 +224,7 @@ def tracking_errors(t: object, actual: object, desired: object) -> TrackingError
     )
 
 
-def steady_state_error(
-    t: object, y: object, reference: object, *, window: float | None = None
-) -> float | np.ndarray:
+def steady_state_error(t: object, y: object, reference: object, *, window: float | None = None) -> float | np.ndarray:
     """Time mean of ``reference - y`` over the last ``window`` seconds of the data.
 
     .. math::  e_{ss} = \\frac{1}{w} \\int_{t_{N-1} - w}^{t_{N-1}} (r(t) - y(t))\\,dt
@@ -405,9 +401,7 @@ def _as_array(value: object, name: str, *, max_ndim: int = 2) -> np.ndarray:
         bad = np.argwhere(~finite)
         where = [int(row[0]) if row.size == 1 else tuple(int(i) for i in row) for row in bad[:10]]
         more = f" (first 10 of {len(bad)} shown)" if len(bad) > 10 else ""
-        raise InvalidInputError(
-            f"{name} contains NaN or inf at index {where}{more}; clean or trim the data first"
-        )
+        raise InvalidInputError(f"{name} contains NaN or inf at index {where}{more}; clean or trim the data first")
     return array
 
 
@@ -421,9 +415,7 @@ def _as_time(value: object) -> np.ndarray:
     if times.ndim != 1:
         raise InvalidInputError(f"t must have shape (N,), got shape {times.shape}")
     if times.size < 2:
-        raise InvalidInputError(
-            f"t must hold at least 2 samples to span a time interval, got {times.size}"
-        )
+        raise InvalidInputError(f"t must hold at least 2 samples to span a time interval, got {times.size}")
     finite = np.isfinite(times)
     if not finite.all():
         bad = np.flatnonzero(~finite)[:10].tolist()
@@ -463,15 +455,12 @@ def _rise_levels(rise_band: object) -> tuple[float, float]:
     high = as_finite_scalar(high, "rise_band[1]")
     if not 0.0 <= low < high <= 1.0:
         raise InvalidInputError(
-            f"rise_band must satisfy 0 <= low < high <= 1 (fractions of the step), got "
-            f"({low}, {high})"
+            f"rise_band must satisfy 0 <= low < high <= 1 (fractions of the step), got ({low}, {high})"
         )
     return low, high
 
 
-def _window_length(
-    window: object, span: float, default: float, span_name: str, name: str = "window"
-) -> float:
+def _window_length(window: object, span: float, default: float, span_name: str, name: str = "window") -> float:
     """The steady-state window length in [s], checked to satisfy ``0 < window <= span``."""
     if window is None:
         return default

@@ -66,7 +66,9 @@ class Controller(Protocol):
         ...
 
 
-def gain_matrix(value: object, size: int, name: str, *, positive_definite: bool = True, allow_zero: bool = False) -> np.ndarray:
+def gain_matrix(
+    value: object, size: int, name: str, *, positive_definite: bool = True, allow_zero: bool = False
+) -> np.ndarray:
     """A gain as a (size, size) matrix: scalars and vectors broadcast to diagonal matrices.
 
     Args:
@@ -86,7 +88,9 @@ def gain_matrix(value: object, size: int, name: str, *, positive_definite: bool 
     if array.shape == (size,):
         array = np.diag(array)
     if array.shape != (size, size):
-        raise GainError(f"{name} must be a scalar, a vector of {size} or a {size}x{size} matrix, got shape {np.shape(value)}")
+        raise GainError(
+            f"{name} must be a scalar, a vector of {size} or a {size}x{size} matrix, got shape {np.shape(value)}"
+        )
     if not np.isfinite(array).all():
         raise GainError(f"{name} contains NaN or inf")
     if positive_definite:
@@ -115,7 +119,9 @@ def elapsed(previous: float | None, t: float) -> float:
         raise InvalidInputError("the controller was not reset: call reset(t0, measurement) before update")
     dt = float(t) - previous
     if dt < 0.0:
-        raise InvalidInputError(f"update at t = {t} s is before the previous one at {previous} s; call reset() to restart")
+        raise InvalidInputError(
+            f"update at t = {t} s is before the previous one at {previous} s; call reset() to restart"
+        )
     return dt
 
 
@@ -123,7 +129,11 @@ def joint_reference(reference, model):  # -> Trajectory
     """Check that ``reference`` is a joint-space trajectory for ``model`` (one component per
     joint, with ``evaluate(t)``) and return it."""
     if not callable(getattr(reference, "evaluate", None)):
-        raise InvalidInputError(f"the reference must be a trajectory with evaluate(t) (see puma_control.trajectories), got {type(reference).__name__}")
+        raise InvalidInputError(
+            f"the reference must be a trajectory with evaluate(t) (see puma_control.trajectories), got {type(reference).__name__}"
+        )
     if getattr(reference, "dim", None) != model.nq:
-        raise InvalidInputError(f"the reference has {getattr(reference, 'dim', None)} components but the model has nq = {model.nq}")
+        raise InvalidInputError(
+            f"the reference has {getattr(reference, 'dim', None)} components but the model has nq = {model.nq}"
+        )
     return reference

@@ -54,4 +54,9 @@ class ComputedTorque:
         return {"q_desired": self._desired, "q_error": self._error}
 
     def describe(self) -> dict[str, object]:
-        return {"controller": "ComputedTorque", "model": self.model.name, "kp": self.kp.tolist(), "kd": self.kd.tolist()}
+        return {
+            "controller": "ComputedTorque",
+            "model": self.model.name,
+            "kp": self.kp.tolist(),
+            "kd": self.kd.tolist(),
+        }

@@ -68,10 +68,10 @@ from puma_control.controllers.task_space_base import (
     force_reference,
     measured_contact_force,
 )
-from puma_control.trajectories.profiles import ProfileLike
 from puma_control.errors import InvalidInputError
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory
+from puma_control.trajectories.profiles import ProfileLike
 from puma_control.validation import as_matrix, as_positive_scalar
 
 

@@ -62,9 +62,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from puma_control.controllers.base import Measurement, elapsed, gain_matrix, joint_reference
+from puma_control.errors import InvalidInputError
 from puma_control.model.base_parameters import BaseParameters
 from puma_control.model.base_parameters import base_parameters as find_base_parameters
-from puma_control.errors import InvalidInputError
 from puma_control.model.pinocchio_model import unchecked
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory

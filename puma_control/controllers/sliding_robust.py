@@ -49,8 +49,8 @@ from collections.abc import Callable
 import numpy as np
 
 from puma_control.controllers.base import Measurement, elapsed, gain_matrix, joint_reference
-from puma_control.model.disturbance_bound import EndEffectorForceBound
 from puma_control.errors import GainError, InvalidInputError
+from puma_control.model.disturbance_bound import EndEffectorForceBound
 from puma_control.model.pinocchio_model import unchecked
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory

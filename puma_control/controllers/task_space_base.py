@@ -25,11 +25,11 @@ from collections.abc import Callable
 import numpy as np
 
 from puma_control.controllers.base import Measurement
-from puma_control.model.task_space import TaskSpaceDynamics, task_space_dynamics
-from puma_control.trajectories.profiles import ProfileLike, as_profile
-from puma_control.errors import InvalidInputError, ModelError
+from puma_control.errors import InvalidInputError
 from puma_control.model.pinocchio_model import unchecked
 from puma_control.model.protocol import RobotModel
+from puma_control.model.task_space import TaskSpaceDynamics, task_space_dynamics
+from puma_control.trajectories.profiles import ProfileLike, as_profile
 from puma_control.validation import as_positive_scalar, as_vector
 
 TASK_DIM = 3

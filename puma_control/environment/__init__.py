@@ -30,9 +30,9 @@ from puma_control.environment.penalty import (
     critical_damping,
     penalty_force,
 )
-from puma_control.trajectories.profiles import Constant, Profile, Ramp, Step, Steps, as_profile
 from puma_control.environment.wall_bodies import PrescribedForceWall, SpringWall
 from puma_control.environment.wrench import AppliedWrench
+from puma_control.trajectories.profiles import Constant, Profile, Ramp, Step, Steps, as_profile
 
 __all__ = [
     "DEFAULT_CONTACT_STIFFNESS",

@@ -90,7 +90,7 @@ class Environment:
             raise InvalidInputError(f"environment element names must be unique, got {names}")
         sizes = [int(element.state_size) for element in self.elements]
         bounds = np.cumsum([0, *sizes])
-        self._slices = [slice(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:])]
+        self._slices = [slice(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:], strict=False)]
         self.state_size = int(bounds[-1])
 
     def __bool__(self) -> bool:
@@ -108,7 +108,7 @@ class Environment:
         total = np.zeros(6)
         contact = np.zeros(6)
         derivative = np.empty(self.state_size)
-        for element, part in zip(self.elements, self._slices):
+        for element, part in zip(self.elements, self._slices, strict=False):
             wrench, element_derivative = element.evaluate(t, ee, state[part])
             total += wrench
             if element.contact:
@@ -119,7 +119,7 @@ class Environment:
     def log(self, t: float, ee: EndEffectorState, state: np.ndarray) -> dict[str, float | np.ndarray]:
         """Every element's signals, keys prefixed by the element's name (``"wall.force"``)."""
         out: dict[str, float | np.ndarray] = {}
-        for element, part in zip(self.elements, self._slices):
+        for element, part in zip(self.elements, self._slices, strict=False):
             for key, value in element.log(t, ee, state[part]).items():
                 out[f"{element.name}.{key}"] = value
         return out

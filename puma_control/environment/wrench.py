@@ -12,8 +12,8 @@ import numpy as np
 
 from puma_control.environment.base import EndEffectorState
 from puma_control.environment.penalty import check_name
-from puma_control.trajectories.profiles import ProfileLike, as_profile
 from puma_control.errors import InvalidInputError
+from puma_control.trajectories.profiles import ProfileLike, as_profile
 
 __all__ = ["FRAMES", "AppliedWrench"]
 

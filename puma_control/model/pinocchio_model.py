@@ -86,11 +86,14 @@ class PinocchioModel:
         self._data = model.createData()
         self.name = name or model.name
         self._frame_ids = {frame.name: i for i, frame in enumerate(model.frames)}
-        self.ee_frame = ee_frame if ee_frame is not None else ("ee" if "ee" in self._frame_ids else model.frames[-1].name)
+        self.ee_frame = (
+            ee_frame if ee_frame is not None else ("ee" if "ee" in self._frame_ids else model.frames[-1].name)
+        )
         self._frame_id(self.ee_frame)
         self.metadata: dict[str, Any] = dict(metadata or {})
         self.named_configurations: dict[str, np.ndarray] = {
-            key: as_vector(value, model.nq, f"named configuration {key!r}") for key, value in (named_configurations or {}).items()
+            key: as_vector(value, model.nq, f"named configuration {key!r}")
+            for key, value in (named_configurations or {}).items()
         }
         self._lower = np.tril_indices(model.nv, -1)
         self.check_inputs = check_inputs
@@ -282,7 +285,9 @@ class PinocchioModel:
         applies at ``frame``'s origin, in world axes, in [N m]."""
         force = np.asarray(f_ext, dtype=np.float64)
         if force.shape not in ((3,), (6,)):
-            raise InvalidInputError(f"f_ext must be a force (3,) or a wrench (6,) in world axes, got shape {force.shape}")
+            raise InvalidInputError(
+                f"f_ext must be a force (3,) or a wrench (6,) in world axes, got shape {force.shape}"
+            )
         force = as_vector(force, force.shape[0], "f_ext")
         jacobian = self.frame_jacobian(q, frame)
         return jacobian[: force.shape[0]].T @ force
@@ -400,7 +405,12 @@ class PinocchioModel:
         for body, (mass_factor, inertia_factor) in enumerate(factors, start=1):
             old = model.inertias[body]
             model.inertias[body] = pin.Inertia(old.mass * mass_factor, old.lever, old.inertia * inertia_factor)
-        perturbation = {"fraction": fraction, "seed": int(seed), "mass_factors": factors[:, 0].tolist(), "inertia_factors": factors[:, 1].tolist()}
+        perturbation = {
+            "fraction": fraction,
+            "seed": int(seed),
+            "mass_factors": factors[:, 0].tolist(),
+            "inertia_factors": factors[:, 1].tolist(),
+        }
         return self._derived(model, perturbation=perturbation)
 
     def write_urdf(self, path: str | Path) -> Path:

@@ -27,7 +27,9 @@ def check_urdf_file(path: str | Path) -> Path:
     """
     file = Path(path)
     if not file.is_file():
-        raise URDFFileNotFoundError(f"URDF file not found: {file} (check the path; relative paths start at {Path.cwd()})")
+        raise URDFFileNotFoundError(
+            f"URDF file not found: {file} (check the path; relative paths start at {Path.cwd()})"
+        )
     import yourdfpy
 
     try:
@@ -83,7 +85,9 @@ def write_model_urdf(model: PinocchioModel, path: str | Path) -> Path:
         inertia = pin_model.inertias[joint_id]
         origin = np.eye(4)
         origin[:3, 3] = inertia.lever
-        links[child].inertial = yourdfpy.Inertial(origin=origin, mass=float(inertia.mass), inertia=np.array(inertia.inertia))
+        links[child].inertial = yourdfpy.Inertial(
+            origin=origin, mass=float(inertia.mass), inertia=np.array(inertia.inertia)
+        )
         for lumped in body_links.get(joint_id, []):
             if lumped != child:
                 links[lumped].inertial = None

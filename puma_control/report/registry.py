@@ -51,7 +51,12 @@ class ScenarioRun:
         out.mkdir(parents=True, exist_ok=True)
         written = [result.save(out / f"{self.name}__{label}.npz") for label, result in self.results.items()]
         metrics_path = out / f"{self.name}__metrics.json"
-        metrics_path.write_text(json.dumps({"scenario": self.name, "wall_time_s": self.wall_time, "metrics": self.metrics, "notes": self.notes}, indent=2))
+        metrics_path.write_text(
+            json.dumps(
+                {"scenario": self.name, "wall_time_s": self.wall_time, "metrics": self.metrics, "notes": self.notes},
+                indent=2,
+            )
+        )
         written.append(metrics_path)
         if figures:
             for stem, figure in self.figures().items():

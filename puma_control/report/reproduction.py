@@ -9,9 +9,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from puma_control.report.claims import ClaimResult, Metrics, evaluate_claims, failed_guarantees
-from puma_control.report.writer import Table, write_html, write_markdown
 from puma_control.report.report_claims import REPORT_CLAIMS, report_tables
 from puma_control.report.runner import StudyOutcome, run_studies
+from puma_control.report.writer import Table, write_html, write_markdown
 
 STUDIES = (
     "ct-matched",
@@ -66,7 +66,13 @@ class Reproduction:
         return [o for o in self.outcomes if o.error]
 
 
-def reproduce(out_dir: str | Path = "reproduction", *, quick: bool = False, jobs: int | None = None, report: Callable[[str], None] | None = None) -> Reproduction:
+def reproduce(
+    out_dir: str | Path = "reproduction",
+    *,
+    quick: bool = False,
+    jobs: int | None = None,
+    report: Callable[[str], None] | None = None,
+) -> Reproduction:
     """Run every study and write ``report.md`` and ``report.html`` into ``out_dir`` (with
     ``figures/`` and ``results/`` beside them).
 
@@ -94,7 +100,13 @@ def reproduce(out_dir: str | Path = "reproduction", *, quick: bool = False, jobs
         f"{passed} of {len(claims)} claims confirmed; guaranteed claims failing: {len(failed_guarantees(claims))}.",
         "Every 'ours' value comes from the runs that wrote this page.",
     ]
-    common = {"title": "PUMA 560 model-based control: reproduction of the source report", "preamble": preamble, "claims": claims, "tables": tables, "outcomes": outcomes}
+    common = {
+        "title": "PUMA 560 model-based control: reproduction of the source report",
+        "preamble": preamble,
+        "claims": claims,
+        "tables": tables,
+        "outcomes": outcomes,
+    }
     markdown = write_markdown(out / "report.md", **common)
     page = write_html(out / "report.html", **common)
     return Reproduction(outcomes, claims, tables, markdown, page, time.perf_counter() - started)

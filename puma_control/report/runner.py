@@ -15,8 +15,14 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 
-
-EXPECTED_SECONDS = {"hybrid-kdf-sweep": 18.0, "hybrid-force": 9.0, "impedance-wall": 8.0, "parallel-force": 6.0, "impedance-step": 6.0, "robust-varying-150": 5.5}
+EXPECTED_SECONDS = {
+    "hybrid-kdf-sweep": 18.0,
+    "hybrid-force": 9.0,
+    "impedance-wall": 8.0,
+    "parallel-force": 6.0,
+    "impedance-step": 6.0,
+    "robust-varying-150": 5.5,
+}
 """Rough single-core run times of the longest studies, in [s], to schedule them first."""
 
 

@@ -46,7 +46,7 @@ def joint_tracking_metrics(result: SimulationResult, model: RobotModel, prefix: 
     joint = tracking_errors(result.t, result.q, q_desired)
     cartesian = tracking_errors(result.t, result.ee_position, desired_ee_path(model, q_desired))
     metrics = {}
-    for j, (rms, peak) in enumerate(zip(joint.rms, joint.max_abs), start=1):
+    for j, (rms, peak) in enumerate(zip(joint.rms, joint.max_abs, strict=False), start=1):
         metrics[f"{prefix}rms_error_joint{j}_rad"] = float(rms)
         metrics[f"{prefix}max_error_joint{j}_rad"] = float(peak)
     metrics[f"{prefix}rms_error_joints_rad"] = float(joint.rms_overall)

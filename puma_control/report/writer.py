@@ -76,9 +76,26 @@ def _markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str
     return "\n".join(lines)
 
 
-def write_markdown(path: Path, *, title: str, preamble: Sequence[str], claims: Sequence[ClaimResult], tables: Sequence[Table], outcomes: Sequence[StudyOutcome]) -> Path:
+def write_markdown(
+    path: Path,
+    *,
+    title: str,
+    preamble: Sequence[str],
+    claims: Sequence[ClaimResult],
+    tables: Sequence[Table],
+    outcomes: Sequence[StudyOutcome],
+) -> Path:
     """The report as Markdown, figures linked relative to ``path``."""
-    parts = [f"# {title}", "", *preamble, "", "## Claims of the source report", "", _markdown_table(CLAIMS_HEADER, claims_rows(claims)), ""]
+    parts = [
+        f"# {title}",
+        "",
+        *preamble,
+        "",
+        "## Claims of the source report",
+        "",
+        _markdown_table(CLAIMS_HEADER, claims_rows(claims)),
+        "",
+    ]
     for table in tables:
         parts += [f"## {table.title}", "", _markdown_table(table.header, table.rows), ""]
     parts += ["## Studies", ""]
@@ -124,7 +141,15 @@ def _html_table(header: Sequence[str], rows: Sequence[Sequence[str]], status_col
     return "\n".join(out)
 
 
-def write_html(path: Path, *, title: str, preamble: Sequence[str], claims: Sequence[ClaimResult], tables: Sequence[Table], outcomes: Sequence[StudyOutcome]) -> Path:
+def write_html(
+    path: Path,
+    *,
+    title: str,
+    preamble: Sequence[str],
+    claims: Sequence[ClaimResult],
+    tables: Sequence[Table],
+    outcomes: Sequence[StudyOutcome],
+) -> Path:
     """The report as one HTML file with every figure embedded."""
     body = [f"<h1>{html.escape(title)}</h1>"]
     body += [f"<p>{html.escape(line)}</p>" for line in preamble if line]
@@ -151,7 +176,9 @@ def write_html(path: Path, *, title: str, preamble: Sequence[str], claims: Seque
         )
     page = (
         '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
-        f"<title>{html.escape(title)}</title><style>{_CSS}</style></head>\n<body>\n" + "\n".join(body) + "\n</body></html>\n"
+        f"<title>{html.escape(title)}</title><style>{_CSS}</style></head>\n<body>\n"
+        + "\n".join(body)
+        + "\n</body></html>\n"
     )
     path.write_text(page)
     return path

@@ -8,7 +8,9 @@ from puma_control.errors import MissingDependencyError, ModelError, unknown_name
 from puma_control.model.pinocchio_model import PinocchioModel
 
 
-def load_example_robot(name: str, *, ee_frame: str | None = None, locked_joints: dict[str, float] | None = None) -> PinocchioModel:
+def load_example_robot(
+    name: str, *, ee_frame: str | None = None, locked_joints: dict[str, float] | None = None
+) -> PinocchioModel:
     """Load another arm shipped by example-robot-data (for example ``"ur5"`` or ``"panda"``)
     through the same URDF path as the PUMA.
 

@@ -9,10 +9,10 @@ import numpy as np
 
 from puma_control.errors import ModelError, unknown_name
 from puma_control.model.pinocchio_model import PinocchioModel
-from puma_control.simulation.plant_effects import JointFriction
-from puma_control.validation import as_positive_scalar
 from puma_control.robots.puma560_parameters import DRIVE_TRAIN, NAMED_CONFIGURATIONS, VARIANTS
 from puma_control.robots.puma_urdf import URDF_FILENAMES
+from puma_control.simulation.plant_effects import JointFriction
+from puma_control.validation import as_positive_scalar
 
 WRIST_MODES = ("locked", "free")
 """``"locked"``: 3-DOF arm, joints 4-6 fixed at zero (the source report's arm);
@@ -31,7 +31,9 @@ def urdf_directory() -> Path:
     for candidate in (package_dir / "urdf", package_dir.parent / "urdf"):
         if (candidate / URDF_FILENAMES["true"]).is_file():
             return candidate
-    raise ModelError(f"the PUMA 560 URDF files are missing from {package_dir}; reinstall with `pip install puma-control`")
+    raise ModelError(
+        f"the PUMA 560 URDF files are missing from {package_dir}; reinstall with `pip install puma-control`"
+    )
 
 
 def puma_urdf_path(variant: str = "true") -> Path:

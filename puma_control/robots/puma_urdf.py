@@ -84,7 +84,9 @@ def build_puma_urdf(variant: str):  # -> yourdfpy.URDF
     import yourdfpy as y
 
     inertials = link_inertials(variant)
-    materials = [y.Material(name=f"{name}_colour", color=y.Color(rgba=np.array(rgba))) for name, rgba in _COLOURS.items()]
+    materials = [
+        y.Material(name=f"{name}_colour", color=y.Color(rgba=np.array(rgba))) for name, rgba in _COLOURS.items()
+    ]
     links = {name: y.Link(name=name) for name in ("base_link", *(f"link{i}" for i in range(1, 7)))}
 
     for link_name, kind, size, xyz, rpy in _VISUALS:
@@ -104,7 +106,7 @@ def build_puma_urdf(variant: str):  # -> yourdfpy.URDF
         )
 
     joints = []
-    for i, (row, inertial) in enumerate(zip(DH_TABLE, inertials), start=1):
+    for i, (row, inertial) in enumerate(zip(DH_TABLE, inertials, strict=False), start=1):
         dh_frame = _dh_constant_transform(row)  # link{i} URDF frame -> DH frame i
         rotation = dh_frame[:3, :3]
         # Rounded to 1e-12 m so that round-off of the rotation (1e-18) does not show in the file.

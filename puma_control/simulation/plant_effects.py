@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from puma_control.errors import InvalidInputError
-from puma_control.validation import as_positive_scalar, as_vector
+from puma_control.validation import as_vector
 
 
 @dataclass(frozen=True)
@@ -39,7 +39,9 @@ class JointFriction:
     def torque(self, v: np.ndarray) -> np.ndarray:
         """Friction torque acting on the joints at velocity ``v``, in [N m], shape (nv,)."""
         s = np.tanh(v / self.smoothing)
-        return -self.viscous * v - self.coulomb_positive * np.maximum(s, 0.0) + self.coulomb_negative * np.minimum(s, 0.0)
+        return (
+            -self.viscous * v - self.coulomb_positive * np.maximum(s, 0.0) + self.coulomb_negative * np.minimum(s, 0.0)
+        )
 
     def as_dict(self) -> dict[str, object]:
         return {
@@ -101,7 +103,9 @@ class PlantEffects:
         if self.torque_limit is not None:
             as_vector(self.torque_limit, nv, "torque_limit")
         if int(self.control_delay) != self.control_delay or self.control_delay < 0:
-            raise InvalidInputError(f"control_delay must be a whole number of control periods >= 0, got {self.control_delay}")
+            raise InvalidInputError(
+                f"control_delay must be a whole number of control periods >= 0, got {self.control_delay}"
+            )
         return self
 
     def as_dict(self) -> dict[str, object]:

@@ -57,7 +57,9 @@ class Simulator:
         if plant.nq != plant.nv:
             raise InvalidInputError("the simulator needs nq == nv (a fixed-base arm with 1-DOF joints)")
         if not (callable(getattr(controller, "update", None)) and callable(getattr(controller, "reset", None))):
-            raise InvalidInputError(f"{type(controller).__name__} is not a controller: it needs reset(t0, m) and update(t, m)")
+            raise InvalidInputError(
+                f"{type(controller).__name__} is not a controller: it needs reset(t0, m) and update(t, m)"
+            )
         if integrator not in INTEGRATORS:
             raise InvalidInputError(f"integrator must be one of {sorted(INTEGRATORS)}, got {integrator!r}")
         self.plant = plant
@@ -151,18 +153,24 @@ class Simulator:
                     self.controller.reset(t, seen)
                 tau_command = np.asarray(self.controller.update(t, seen), dtype=np.float64)
                 if tau_command.shape != (n,):
-                    raise InvalidInputError(f"{type(self.controller).__name__}.update returned shape {tau_command.shape}, expected ({n},)")
+                    raise InvalidInputError(
+                        f"{type(self.controller).__name__}.update returned shape {tau_command.shape}, expected ({n},)"
+                    )
                 if not np.isfinite(tau_command).all():
-                    raise self._diverged(f"the controller returned a non-finite torque {tau_command} at t = {t:.6g} s", t, recorder)
+                    raise self._diverged(
+                        f"the controller returned a non-finite torque {tau_command} at t = {t:.6g} s", t, recorder
+                    )
                 self._tau = tau_command if limit is None else np.clip(tau_command, -limit, limit)
                 telemetry_now = telemetry() if telemetry is not None else {}
-            recorder.record(k, t, q, v, self._tau, tau_command, ee, wrench, -contact[:3], telemetry_now, environment_log)
+            recorder.record(
+                k, t, q, v, self._tau, tau_command, ee, wrench, -contact[:3], telemetry_now, environment_log
+            )
             if k == steps:
                 break
             y = step(self._derivative, t, y, self.dt, n)
             if not np.isfinite(y).all() or np.abs(y[n : 2 * n]).max() > self.max_joint_speed:
                 raise self._diverged(
-                    f"simulation diverged at t = {t + self.dt:.6g} s: q = {y[:n]}, v = {y[n:2 * n]} "
+                    f"simulation diverged at t = {t + self.dt:.6g} s: q = {y[:n]}, v = {y[n : 2 * n]} "
                     f"(non-finite or a joint speed above {self.max_joint_speed:g} rad/s); lower the gains or the step",
                     t + self.dt,
                     recorder,
@@ -182,7 +190,9 @@ class Simulator:
         return Measurement(t=t, q=q, v=v, contact_force=force)
 
     def _diverged(self, message: str, t: float, recorder: _Recorder) -> SimulationDivergedError:
-        return SimulationDivergedError(message, time=t, result=recorder.result(self._metadata("diverged", float("nan"), t)))
+        return SimulationDivergedError(
+            message, time=t, result=recorder.result(self._metadata("diverged", float("nan"), t))
+        )
 
     def _metadata(self, status: str, wall_time: float, failed_at: float | None = None) -> dict[str, Any]:
         import pinocchio

@@ -30,9 +30,7 @@ def as_signal_vector(value: object, name: str) -> np.ndarray:
     return as_vector(array, array.size, name).copy()
 
 
-def as_sized_vector(
-    value: object, size: int, name: str, *, allow_scalar: bool = False
-) -> np.ndarray:
+def as_sized_vector(value: object, size: int, name: str, *, allow_scalar: bool = False) -> np.ndarray:
     """Return ``value`` as a private finite float64 copy of shape ``(size,)``.
 
     Args:
@@ -76,8 +74,7 @@ def as_time(t: object) -> float:
         value = float(t)
     else:
         raise InvalidInputError(
-            f"t must be a scalar time in [s], got {type(t).__name__} {t!r}; "
-            f"for an array of times use sample(t)"
+            f"t must be a scalar time in [s], got {type(t).__name__} {t!r}; for an array of times use sample(t)"
         )
     if not math.isfinite(value):
         raise InvalidInputError(f"t must be finite, got {value}")

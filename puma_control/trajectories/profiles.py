@@ -32,7 +32,6 @@ Example:
 from __future__ import annotations
 
 import bisect
-import math
 from abc import ABC, abstractmethod
 from collections.abc import Callable
 
@@ -61,8 +60,7 @@ def _as_value(value: object, name: str) -> np.ndarray:
         raise InvalidInputError(f"{name} must be a number or a 1-D numeric array: {exc}") from None
     if array.ndim > 1 or (array.ndim == 1 and array.size == 0):
         raise InvalidInputError(
-            f"{name} must be a number or a non-empty 1-D array (a force (3,) or a wrench (6,)), "
-            f"got shape {array.shape}"
+            f"{name} must be a number or a non-empty 1-D array (a force (3,) or a wrench (6,)), got shape {array.shape}"
         )
     if not np.isfinite(array).all():
         raise InvalidInputError(f"{name} contains NaN or inf: {array}")
@@ -73,7 +71,7 @@ def _common_shape(values: list[np.ndarray], names: list[str]) -> tuple[int, ...]
     """The shared shape of values that may mix numbers and arrays of one shape."""
     shapes = {v.shape for v in values if v.ndim == 1}
     if len(shapes) > 1:
-        described = ", ".join(f"{n} {v.shape}" for n, v in zip(names, values))
+        described = ", ".join(f"{n} {v.shape}" for n, v in zip(names, values, strict=False))
         raise InvalidInputError(f"profile values must all have the same shape, got {described}")
     return shapes.pop() if shapes else ()
 

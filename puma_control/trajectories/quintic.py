@@ -76,9 +76,7 @@ class Quintic(PiecewiseQuintic):
         v1 = boundary(goal_velocity, "goal_velocity")
         a0 = boundary(start_acceleration, "start_acceleration")
         a1 = boundary(goal_acceleration, "goal_acceleration")
-        super().__init__(
-            np.array([t0, t0 + T]), np.stack([p0, p1]), np.stack([v0, v1]), np.stack([a0, a1])
-        )
+        super().__init__(np.array([t0, t0 + T]), np.stack([p0, p1]), np.stack([v0, v1]), np.stack([a0, a1]))
 
     @property
     def start(self) -> np.ndarray:
@@ -109,9 +107,7 @@ class MinimumJerk(Quintic):
     class is that quintic (same code), with a signature that cannot set them.
     """
 
-    def __init__(
-        self, start: object, goal: object, duration: float, *, t_start: float = 0.0
-    ) -> None:
+    def __init__(self, start: object, goal: object, duration: float, *, t_start: float = 0.0) -> None:
         """Build the minimum-jerk motion.
 
         Args:

@@ -39,9 +39,7 @@ class Sum(TrajectoryBase):
                 )
         dims = [term.dim for term in terms]
         if len(set(dims)) != 1:
-            raise InvalidInputError(
-                f"all terms of Sum must have the same dim, got dims {dims}"
-            )
+            raise InvalidInputError(f"all terms of Sum must have the same dim, got dims {dims}")
         self._terms = tuple(terms)
         self._dim = dims[0]
         moving = [term for term in terms if term.duration > 0.0] or list(terms)

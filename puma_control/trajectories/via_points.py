@@ -9,9 +9,7 @@ from puma_control.trajectories.piecewise_quintic import PiecewiseQuintic
 from puma_control.validation import as_matrix
 
 
-def via_point_derivatives(
-    times: np.ndarray, positions: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
+def via_point_derivatives(times: np.ndarray, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Heuristic velocities and accelerations at the via points (rest at both ends).
 
     With segment durations ``h_k = t_{k+1} - t_k`` and slopes ``s_k = (p_{k+1} - p_k) / h_k``,
@@ -97,16 +95,12 @@ class QuinticViaPoints(PiecewiseQuintic):
             raise InvalidInputError(f"times and positions must be numeric arrays: {exc}") from None
         if times_array.ndim != 1 or times_array.size < 2:
             raise InvalidInputError(
-                f"times must be a 1-D array of at least 2 times in [s], got shape "
-                f"{times_array.shape}"
+                f"times must be a 1-D array of at least 2 times in [s], got shape {times_array.shape}"
             )
         m = times_array.size
         shape = positions_array.shape
         if len(shape) != 2 or shape[0] != m or shape[1] == 0:
-            raise InvalidInputError(
-                f"positions must have shape ({m}, n), one row per time, got shape "
-                f"{shape}"
-            )
+            raise InvalidInputError(f"positions must have shape ({m}, n), one row per time, got shape {shape}")
         times_array = as_matrix(times_array[None, :], (1, m), "times")[0].copy()
         positions_array = as_matrix(positions_array, shape, "positions").copy()
         steps = np.diff(times_array)

@@ -49,7 +49,9 @@ class MeshcatViewer:
         meshcat, visualizer_class = _meshcat()
         urdf = model.metadata.get("urdf")
         if not urdf:
-            raise UnsupportedOperationError("the 3-D view needs a model loaded from a URDF file (PinocchioModel.from_urdf or load_puma)")
+            raise UnsupportedOperationError(
+                "the 3-D view needs a model loaded from a URDF file (PinocchioModel.from_urdf or load_puma)"
+            )
         full, _, visual = pin.buildModelsFromUrdf(str(urdf))
         locked = model.metadata.get("locked_joints") or {}
         if locked:
@@ -76,7 +78,16 @@ class MeshcatViewer:
         """Show the robot at joint positions ``q`` [rad]."""
         self._visualizer.display(as_vector(q, self.model.nq, "q"))
 
-    def add_wall(self, name: str, point: np.ndarray, normal: np.ndarray, *, size: float = 0.5, thickness: float = 0.01, color: int = 0x8888CC) -> None:
+    def add_wall(
+        self,
+        name: str,
+        point: np.ndarray,
+        normal: np.ndarray,
+        *,
+        size: float = 0.5,
+        thickness: float = 0.01,
+        color: int = 0x8888CC,
+    ) -> None:
         """Draw a square plate of side ``size`` [m] in the plane through ``point`` with unit
         ``normal`` (world), its face on the plane and its body behind it."""
         geometry = self._meshcat.geometry
@@ -90,7 +101,10 @@ class MeshcatViewer:
         transform[:3, :3] = np.column_stack([normal, y_axis, np.cross(normal, y_axis)])
         transform[:3, 3] = as_vector(point, 3, "point") - 0.5 * thickness * normal
         node = self.viewer[f"environment/{name}"]
-        node.set_object(geometry.Box([thickness, size, size]), geometry.MeshLambertMaterial(color=color, opacity=0.6, transparent=True))
+        node.set_object(
+            geometry.Box([thickness, size, size]),
+            geometry.MeshLambertMaterial(color=color, opacity=0.6, transparent=True),
+        )
         node.set_transform(transform)
 
     def add_path(self, name: str, points: np.ndarray, *, color: int = 0x22AA22) -> None:
@@ -103,7 +117,9 @@ class MeshcatViewer:
         line = geometry.Line(geometry.PointsGeometry(points.T), geometry.LineBasicMaterial(color=color))
         self.viewer[f"paths/{name}"].set_object(line)
 
-    def show_result(self, result: SimulationResult, *, fps: float = 30.0, speed: float = 1.0, path: bool = True) -> None:
+    def show_result(
+        self, result: SimulationResult, *, fps: float = 30.0, speed: float = 1.0, path: bool = True
+    ) -> None:
         """Load ``result`` as an animation in the page (play it with the page's controls), and
         draw the end-effector's path.
 

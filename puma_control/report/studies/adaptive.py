@@ -35,12 +35,12 @@ import numpy as np
 
 from puma_control.analysis.figures import joint_error_figure, joint_tracking_figure
 from puma_control.analysis.sliding_figures import lyapunov_figure, parameter_estimate_figure
-from puma_control.model.base_parameters import base_parameters
 from puma_control.controllers.sliding_adaptive import SlidingAdaptive
-from puma_control.robots.puma560 import load_puma
+from puma_control.model.base_parameters import base_parameters
+from puma_control.report.registry import ScenarioRun, scenario
 from puma_control.report.setups import joint_tracking_metrics, report_joint_trajectory, timed
 from puma_control.report.studies.computed_torque import run_computed_torque
-from puma_control.report.registry import ScenarioRun, scenario
+from puma_control.robots.puma560 import load_puma
 from puma_control.simulation.simulator import Simulator
 
 K = 10.0  # [N m s/rad], the report's

@@ -36,11 +36,11 @@ from puma_control.analysis.force_figures import (
 )
 from puma_control.analysis.metrics import step_response
 from puma_control.controllers.parallel_force import ParallelForceMotion
-from puma_control.model.kinematics import joint_path
 from puma_control.environment import SpringWall, Steps
-from puma_control.robots.puma560 import load_puma
-from puma_control.report.setups import timed
+from puma_control.model.kinematics import joint_path
 from puma_control.report.registry import ScenarioRun, scenario
+from puma_control.report.setups import timed
+from puma_control.robots.puma560 import load_puma
 from puma_control.simulation.result import SimulationResult
 from puma_control.simulation.simulator import Simulator
 from puma_control.trajectories import MinimumJerk

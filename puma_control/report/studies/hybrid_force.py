@@ -32,14 +32,14 @@ from scipy.linalg import expm
 
 from puma_control.analysis.force_figures import force_tracking_figure, normalised_errors_figure, stability_sweep_figure
 from puma_control.controllers.hybrid_force import HybridForceMotion
-from puma_control.model.task_space import task_space_dynamics
-from puma_control.model.kinematics import position_inverse_kinematics
 from puma_control.environment import SpringWall
 from puma_control.errors import SimulationDivergedError
-from puma_control.robots.puma560 import load_puma
+from puma_control.model.kinematics import position_inverse_kinematics
+from puma_control.model.task_space import task_space_dynamics
+from puma_control.report.registry import ScenarioRun, scenario
 from puma_control.report.setups import timed
 from puma_control.report.studies.force_control import DT, PUSH_DIRECTION, force_study_setup
-from puma_control.report.registry import ScenarioRun, scenario
+from puma_control.robots.puma560 import load_puma
 from puma_control.simulation.result import SimulationResult
 from puma_control.simulation.simulator import Simulator
 
@@ -489,7 +489,9 @@ def hybrid_kdf_sweep(quick: bool = False) -> ScenarioRun:
         # are simulated, so a wrong guess shows as NaN rather than a wrong threshold.
         linear = normal_loop_threshold(mass, GAINS["kf"], wall, period)
         low, high = bracket if bracket is not None else (0.5 * linear, 2.0 * linear)
-        threshold, probes = find_kdf_threshold(variant, low, high, ratio=ratio, control_period=period, duration=duration)
+        threshold, probes = find_kdf_threshold(
+            variant, low, high, ratio=ratio, control_period=period, duration=duration
+        )
         sweeps[label] = probes
         metrics[f"kdf_threshold_{label}_Ns_per_m"] = threshold
         metrics[f"sweep_runs_{label}_count"] = float(len(probes))

@@ -35,12 +35,12 @@ from scipy.optimize import brentq
 from puma_control.analysis.force_figures import arm_poses_figure, displacement_figure, step_comparison_figure
 from puma_control.analysis.metrics import step_response
 from puma_control.controllers.impedance import TaskSpaceImpedance
-from puma_control.model.task_space import task_space_dynamics
 from puma_control.environment import AppliedWrench, PrescribedForceWall, Ramp, Step
-from puma_control.robots.puma560 import load_puma
 from puma_control.model.protocol import RobotModel
-from puma_control.report.setups import timed
+from puma_control.model.task_space import task_space_dynamics
 from puma_control.report.registry import ScenarioRun, scenario
+from puma_control.report.setups import timed
+from puma_control.robots.puma560 import load_puma
 from puma_control.simulation.result import SimulationResult
 from puma_control.simulation.simulator import Simulator
 from puma_control.trajectories import Constant

@@ -43,17 +43,17 @@ from functools import lru_cache
 
 import numpy as np
 
+from puma_control.analysis.boundary_layer import boundary_layer_statistics
 from puma_control.analysis.figures import cartesian_path_figure, joint_tracking_figure, time_series_figure
 from puma_control.analysis.sliding_figures import bound_surface_figure, joint_comparison_figure, sliding_surface_figure
 from puma_control.controllers.computed_torque import ComputedTorque
-from puma_control.model.disturbance_bound import EndEffectorForceBound, bound_on_grid, maximum_bound
-from puma_control.analysis.boundary_layer import boundary_layer_statistics
 from puma_control.controllers.sliding_robust import SlidingRobust
 from puma_control.environment.wrench import AppliedWrench
-from puma_control.robots.puma560 import load_puma
+from puma_control.model.disturbance_bound import EndEffectorForceBound, bound_on_grid, maximum_bound
+from puma_control.report.registry import ScenarioRun, scenario
 from puma_control.report.setups import desired_ee_path, joint_tracking_metrics, report_joint_trajectory, timed
 from puma_control.report.studies.computed_torque import KD, KP
-from puma_control.report.registry import ScenarioRun, scenario
+from puma_control.robots.puma560 import load_puma
 from puma_control.simulation.simulator import Simulator
 from puma_control.trajectories import Constant
 
@@ -82,7 +82,9 @@ def _force(magnitude: float) -> list[AppliedWrench]:
     return [AppliedWrench([magnitude] * 3, frame="ee", name="disturbance")]
 
 
-def run_robust(force: float, *, bound: str = "constant", switching: str = "sat", quick: bool = False, plant_variant: str = "true"):
+def run_robust(
+    force: float, *, bound: str = "constant", switching: str = "sat", quick: bool = False, plant_variant: str = "true"
+):
     """Sliding robust control on the shared trajectory under ``force`` [N] along each
     end-effector axis.
 
@@ -161,7 +163,13 @@ def _layer_note(metrics: dict[str, float], what: str, prefix: str = "") -> str:
 
 
 def _robust_study(
-    name: str, force: float, bound: str, quick: bool, figure_numbers: tuple[str, ...], title: str, plant_variant: str = "true"
+    name: str,
+    force: float,
+    bound: str,
+    quick: bool,
+    figure_numbers: tuple[str, ...],
+    title: str,
+    plant_variant: str = "true",
 ) -> tuple[ScenarioRun, dict]:
     result, plant, wall = run_robust(force, bound=bound, quick=quick, plant_variant=plant_variant)
     metrics = joint_tracking_metrics(result, plant)
@@ -395,7 +403,6 @@ def robust_varying_150(quick: bool = False) -> ScenarioRun:
     "computed torque under 150 N per end-effector axis, against the robust layer (report Figs. 21-23)",
 )
 def ct_disturbed_150(quick: bool = False) -> ScenarioRun:
-    duration = 2.0 if quick else 10.0
     reference = report_joint_trajectory()
     ct, plant, wall = run_ct_disturbed(150.0, quick=quick)
     robust, _, robust_wall = run_robust(150.0, bound="constant", quick=quick)

@@ -1,0 +1,43 @@
+"""The ``puma-control`` command.
+
+Each sub-command lives in its own module of this package with a ``register(sub)`` function
+that adds its parser; a new command is one module and one entry in :data:`COMMANDS`.
+
+Sub-commands:
+    info       the PUMA 560 models: sizes, joints and limits, masses and COMs, frames, H(qn)
+    urdf       write the PUMA 560 URDF files generated from the parameter table
+    list       the registered studies
+    run        run studies, save their results and metrics (and figures with --plot)
+    reproduce  every study of the source report, its figures and the claims table
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from puma_control.cli import info, reproduce, studies, urdf
+from puma_control.errors import PumaControlError
+
+COMMANDS = (info, urdf, studies, reproduce)
+"""The modules whose ``register`` adds a sub-command, in the order ``--help`` lists them."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``puma-control`` command."""
+    parser = argparse.ArgumentParser(prog="puma-control", description="Model-based control of robot arms on Pinocchio.")
+    sub = parser.add_subparsers(dest="command", required=True)
+    for command in COMMANDS:
+        command.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``puma-control`` command; returns the exit code."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.handler(args))
+    except PumaControlError as exc:
+        print(f"puma-control: error: {exc}", file=sys.stderr)
+        return 2
