@@ -9,6 +9,7 @@ Sub-commands:
     list       the registered studies
     run        run studies, save their results and metrics (and figures with --plot)
     reproduce  every study of the source report, its figures and the claims table
+    sweep      a target over a grid or seeded random samples of its parameters (pool or Dask)
 """
 
 from __future__ import annotations
@@ -17,10 +18,10 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from puma_control.cli import info, reproduce, studies, urdf
+from puma_control.cli import info, reproduce, studies, sweep, urdf
 from puma_control.errors import PumaControlError
 
-COMMANDS = (info, urdf, studies, reproduce)
+COMMANDS = (info, urdf, studies, reproduce, sweep)
 """The modules whose ``register`` adds a sub-command, in the order ``--help`` lists them."""
 
 
