@@ -56,12 +56,23 @@ class MissingDependencyError(PumaControlError, ImportError):
     """An optional dependency is needed for this feature and is not installed."""
 
 
-class SimulationDivergedError(PumaControlError):
-    """A simulation produced NaN, inf or a state beyond physical bounds.
+class ResultFileError(PumaControlError, ValueError):
+    """A saved simulation result cannot be read: not a result file, damaged, too large once
+    decompressed, or with arrays of inconsistent keys or shapes. The message names the file."""
+
+
+class SimulationFailedError(PumaControlError):
+    """A simulation stopped before its end: something inside the loop (the controller, an
+    environment element, the plant) raised. The original exception is the ``__cause__``.
+
+    Args:
+        message: What failed, when, and what to do.
+        time: Simulation time of the failing step, in [s].
+        result: The rows recorded before the failure.
 
     Attributes:
-        time: Simulation time at which the divergence was detected, in [s].
-        result: The result up to (and excluding) the diverged step, so nothing computed is
+        time: Simulation time at which the run stopped, in [s].
+        result: The result up to (and excluding) the failed step, so nothing computed is
             lost. ``None`` when the simulator could not build one.
     """
 
@@ -69,6 +80,21 @@ class SimulationDivergedError(PumaControlError):
         super().__init__(message)
         self.time = time
         self.result = result
+
+
+class SimulationDivergedError(SimulationFailedError):
+    """A simulation produced NaN, inf or a state beyond physical bounds (see
+    :class:`SimulationFailedError` for ``time`` and ``result``)."""
+
+
+class PumaControlWarning(UserWarning):
+    """Base class of every warning issued by puma-control."""
+
+
+class PhysicalConsistencyWarning(PumaControlWarning):
+    """A model's inertial parameters are possible numerically but not for a rigid body (the
+    triangle inequality of the principal moments, inertia without mass); issued instead of an
+    error where the user opts in (``strict_inertia=False``)."""
 
 
 def unknown_name(kind: str, name: object, known: list[str] | tuple[str, ...]) -> UnknownNameError:

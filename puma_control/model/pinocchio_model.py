@@ -15,7 +15,7 @@ import numpy as np
 import pinocchio as pin
 
 from puma_control.errors import InvalidInputError, URDFError, unknown_name
-from puma_control.validation import as_matrix, as_positive_scalar, as_vector
+from puma_control.validation import as_finite_scalar, as_matrix, as_positive_scalar, as_vector
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -127,6 +127,7 @@ class PinocchioModel:
         name: str | None = None,
         validate: bool = True,
         metadata: Mapping[str, Any] | None = None,
+        strict_inertia: bool = True,
     ) -> PinocchioModel:
         """Load a fixed-base arm from a URDF file.
 
@@ -137,26 +138,33 @@ class PinocchioModel:
             ee_frame: Default task-space frame (default: ``"ee"`` if present, else the last
                 frame of the model).
             name: Model name (default: the URDF robot name).
-            validate: Check the file with yourdfpy first (clear messages for bad files).
+            validate: Check the file first (structure, numbers, physics of the inertias; see
+                :func:`~puma_control.model.urdf_io.check_urdf_file`) and the built model's mass
+                matrix, for clear messages on bad files.
             metadata: Extra entries for :attr:`metadata`.
+            strict_inertia: With ``validate``, refuse inertias that break the triangle
+                inequality and inertia on a massless link (default); False warns instead.
 
         Raises:
             URDFFileNotFoundError: No such file.
             URDFError: Malformed or invalid URDF.
             UnknownNameError: A locked joint or ``ee_frame`` does not exist.
         """
+        from puma_control.model.urdf_inertia import check_mass_matrix
         from puma_control.model.urdf_io import check_urdf_file
 
         file = Path(path)
         if validate:
-            check_urdf_file(file)
+            check_urdf_file(file, strict_inertia=strict_inertia)
         elif not file.is_file():
             check_urdf_file(file)  # raises the file-not-found error
         try:
             model = pin.buildModelFromUrdf(str(file))
         except (ValueError, RuntimeError) as exc:
             raise URDFError(f"Pinocchio cannot build a model from {file}: {exc}") from exc
-        locked = {key: float(value) for key, value in (locked_joints or {}).items()}
+        locked = {
+            key: as_finite_scalar(value, f"locked joint {key!r} position") for key, value in (locked_joints or {}).items()
+        }
         if locked:
             known = list(model.names)[1:]
             reference = pin.neutral(model)
@@ -168,6 +176,8 @@ class PinocchioModel:
                 reference[model.joints[joint_id].idx_q] = value
                 joint_ids.append(joint_id)
             model = pin.buildReducedModel(model, joint_ids, reference)
+        if validate:
+            check_mass_matrix(model, file)
         info = {"urdf": str(file.resolve()), "locked_joints": locked, **(metadata or {})}
         return cls(model, name=name, ee_frame=ee_frame, metadata=info)
 

@@ -1,5 +1,5 @@
-"""URDF input and output with yourdfpy: validation before Pinocchio parses a file, and writing
-a model with changed inertial parameters back out as URDF."""
+"""URDF input and output: validation before Pinocchio parses a file, and writing a model with
+changed inertial parameters back out as URDF (with yourdfpy)."""
 
 from __future__ import annotations
 
@@ -8,42 +8,42 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from puma_control.errors import UnsupportedOperationError, URDFError, URDFFileNotFoundError
+from puma_control.errors import UnsupportedOperationError
 
 if TYPE_CHECKING:
     from puma_control.model.pinocchio_model import PinocchioModel
 
 
-def check_urdf_file(path: str | Path) -> Path:
-    """Check that ``path`` is an existing, well-formed and valid URDF file.
+def check_urdf_file(path: str | Path, *, strict_inertia: bool = True) -> Path:
+    """Check that ``path`` is an existing, well-formed, valid and physical URDF file.
 
-    yourdfpy parses the XML and checks the URDF structure (required attributes, joint types,
-    references between links and joints) so that a bad file fails here with a readable
-    message instead of deep inside Pinocchio.
+    The file is read within size limits by a strict XML parser (no recovery, no DTD or
+    entities), then its structure (one tree of uniquely named links and joints), every number
+    Pinocchio reads (finite origins, axes, limits, masses, inertias) and the physics of each
+    link's inertial are checked, so a bad file fails here with the reason and the name of the
+    link or joint instead of deep inside Pinocchio. See :mod:`puma_control.model.urdf_checks`
+    and :mod:`puma_control.model.urdf_inertia`; the catalogue is ``docs/bad_input.md``.
+
+    Args:
+        path: The URDF file.
+        strict_inertia: Refuse inertias that break the triangle inequality and rotational
+            inertia on a massless link (default); with False they give a
+            :class:`~puma_control.errors.PhysicalConsistencyWarning` instead.
+
+    Returns:
+        The path, as a ``Path``.
 
     Raises:
         URDFFileNotFoundError: The file does not exist.
-        URDFError: The XML is malformed or the URDF is invalid.
+        URDFError: The file is too large, not UTF-8, malformed XML, an invalid URDF, or has a
+            physically impossible link.
     """
-    file = Path(path)
-    if not file.is_file():
-        raise URDFFileNotFoundError(
-            f"URDF file not found: {file} (check the path; relative paths start at {Path.cwd()})"
-        )
-    import yourdfpy
+    from puma_control.model.urdf_checks import check_urdf_structure, read_urdf_root
+    from puma_control.model.urdf_inertia import check_link_inertials
 
-    try:
-        urdf = yourdfpy.URDF.load(str(file), build_scene_graph=False, load_meshes=False)
-    except Exception as exc:  # lxml and yourdfpy raise many types; all mean "bad file"
-        raise URDFError(f"cannot parse URDF file {file}: {exc}") from exc
-    problems: list[str] = []
-
-    def collect(errors: list) -> bool:
-        problems.extend(str(error) for error in errors)
-        return not errors
-
-    if not urdf.validate(validation_fn=collect):
-        raise URDFError(f"invalid URDF file {file}: " + "; ".join(problems))
+    file, root = read_urdf_root(path)
+    summary = check_urdf_structure(file, root)
+    check_link_inertials(file, summary.inertials, strict_inertia=strict_inertia)
     return file
 
 

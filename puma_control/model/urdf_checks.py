@@ -1,0 +1,364 @@
+"""Checks of a URDF file before Pinocchio builds a model from it: strict XML, structure, numbers.
+
+A file is read once, with limits on its size, parsed by a strict XML parser (no recovery, no
+DTD, no entities, no network), and checked element by element so that every fault is reported
+with its reason and the name of the link or joint it is in. The physical checks of masses and
+inertias are in :mod:`puma_control.model.urdf_inertia`.
+
+Limits (documented in ``docs/bad_input.md``): :data:`MAX_URDF_BYTES`, :data:`MAX_URDF_LINKS`
+and :data:`MAX_URDF_ELEMENTS`. Real arms are far below them (the PUMA 560 file has 6.9 kB,
+9 links and 105 elements); a file beyond them is refused before any parsing work.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from lxml import etree
+
+from puma_control.errors import URDFError, URDFFileNotFoundError
+
+MAX_URDF_BYTES = 10_000_000
+"""Largest URDF file accepted, in [bytes] (10 MB)."""
+
+MAX_URDF_LINKS = 1000
+"""Largest number of links (and of joints) accepted."""
+
+MAX_URDF_ELEMENTS = 100_000
+"""Largest number of XML elements accepted."""
+
+JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
+"""The joint types of the URDF specification."""
+
+_MOVING_WITH_LIMITS = ("revolute", "prismatic")
+_SHAPES = ("box", "cylinder", "sphere", "mesh")
+
+
+@dataclass
+class Inertial:
+    """The ``<inertial>`` of one link as read from the file.
+
+    Attributes:
+        link: Name of the link.
+        mass: Mass, in [kg].
+        inertia: ``(ixx, ixy, ixz, iyy, iyz, izz)`` about the centre of mass, in [kg m^2].
+    """
+
+    link: str
+    mass: float
+    inertia: tuple[float, ...]
+
+
+@dataclass
+class URDFSummary:
+    """What the checks read from a valid file.
+
+    Attributes:
+        robot: The robot's name.
+        links: Link names in file order.
+        joints: Joint name -> ``(type, parent link, child link)``.
+        inertials: The links' inertial elements.
+    """
+
+    robot: str
+    links: list[str] = field(default_factory=list)
+    joints: dict[str, tuple[str, str, str]] = field(default_factory=dict)
+    inertials: list[Inertial] = field(default_factory=list)
+
+
+def read_urdf_root(path: str | Path) -> tuple[Path, etree._Element]:
+    """Read ``path`` within the size limits and parse it with a strict XML parser.
+
+    Args:
+        path: The URDF file.
+
+    Returns:
+        The path and the root element.
+
+    Raises:
+        URDFFileNotFoundError: The file does not exist.
+        URDFError: The file is too large, not UTF-8, not well-formed XML, has a DTD, or has too
+            many elements.
+    """
+    file = Path(path)
+    if not file.is_file():
+        raise URDFFileNotFoundError(
+            f"URDF file not found: {file} (check the path; relative paths start at {Path.cwd()})"
+        )
+    size = file.stat().st_size
+    if size > MAX_URDF_BYTES:
+        raise URDFError(
+            f"URDF file {file} has {size} bytes, more than the limit of {MAX_URDF_BYTES}; "
+            "a robot arm's URDF is a few kB (meshes belong in separate files)"
+        )
+    data = file.read_bytes()
+    try:
+        data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise URDFError(
+            f"URDF file {file} is not UTF-8 text (byte {exc.start} is 0x{data[exc.start]:02x}); save it as UTF-8"
+        ) from None
+    parser = etree.XMLParser(
+        recover=False, resolve_entities=False, no_network=True, load_dtd=False, huge_tree=False, remove_comments=True
+    )
+    try:
+        root = etree.fromstring(data, parser)
+    except etree.XMLSyntaxError as exc:
+        raise URDFError(f"URDF file {file} is not well-formed XML: {exc}; fix the XML (is it truncated?)") from None
+    if root.getroottree().docinfo.internalDTD is not None:
+        raise URDFError(f"URDF file {file} has a DOCTYPE declaration; URDF files have none, remove it")
+    count = sum(1 for _ in root.iter())
+    if count > MAX_URDF_ELEMENTS:
+        raise URDFError(f"URDF file {file} has {count} XML elements, more than the limit of {MAX_URDF_ELEMENTS}")
+    return file, root
+
+
+def check_urdf_structure(file: Path, root: etree._Element) -> URDFSummary:
+    """Check the URDF structure and every number Pinocchio reads from it.
+
+    Args:
+        file: The file the tree came from (for the messages).
+        root: Its root element.
+
+    Returns:
+        What was read: names, joints and inertials.
+
+    Raises:
+        URDFError: The first fault found, with its reason and the link or joint it is in.
+    """
+
+    def fail(message: str) -> URDFError:
+        return URDFError(f"invalid URDF file {file}: {message}")
+
+    if root.tag != "robot":
+        raise fail(f"the root element is <{root.tag}>, expected <robot>")
+    summary = URDFSummary(robot=_required(root, "name", "<robot>", fail))
+    materials = _check_materials(root, fail)
+    links = [child for child in root if child.tag == "link"]
+    joints = [child for child in root if child.tag == "joint"]
+    if not links:
+        raise fail("it has no <link>; a robot needs at least one")
+    if len(links) > MAX_URDF_LINKS or len(joints) > MAX_URDF_LINKS:
+        raise fail(f"it has {len(links)} links and {len(joints)} joints, more than the limit of {MAX_URDF_LINKS}")
+    for link in links:
+        name = _required(link, "name", "a <link>", fail)
+        if name in summary.links:
+            raise fail(f"two links are named {name!r}; link names must be unique")
+        summary.links.append(name)
+        _check_link(link, name, summary, materials, fail)
+    known_links = set(summary.links)
+    for joint in joints:
+        name = _required(joint, "name", "a <joint>", fail)
+        if name in summary.joints:
+            raise fail(f"two joints are named {name!r}; joint names must be unique")
+        summary.joints[name] = _check_joint(joint, name, known_links, fail)
+    for joint in joints:
+        mimic = joint.find("mimic")
+        if mimic is not None:
+            target = _required(mimic, "joint", f"joint {joint.get('name')!r}: <mimic>", fail)
+            if target not in summary.joints:
+                raise fail(f"joint {joint.get('name')!r} mimics joint {target!r}, which does not exist")
+            for attribute in ("multiplier", "offset"):
+                _number(mimic, attribute, f"joint {joint.get('name')!r}: <mimic>", fail, default=0.0)
+    _check_tree(summary, fail)
+    return summary
+
+
+def _check_materials(root: etree._Element, fail) -> set[str]:
+    """The names of the top-level materials, each with a valid colour or texture."""
+    names = set()
+    for material in root.findall("material"):
+        name = _required(material, "name", "a top-level <material>", fail)
+        _check_material(material, f"material {name!r}", fail, defined=set(), top_level=True)
+        names.add(name)
+    return names
+
+
+def _check_material(material: etree._Element, where: str, fail, *, defined: set[str], top_level: bool) -> None:
+    color = material.find("color")
+    if color is not None:
+        text = color.get("rgba", "")
+        try:
+            rgba = [float(part) for part in text.split()]
+        except ValueError:
+            rgba = []
+        if len(rgba) != 4 or not all(0.0 <= value <= 1.0 for value in rgba):
+            raise fail(f"{where}: <color rgba={text!r}> must be four numbers in [0, 1]")
+    elif material.find("texture") is None and (top_level or material.get("name") not in defined):
+        raise fail(
+            f"{where} has no <color rgba=...> or <texture> and names no top-level <material>; "
+            "give it a colour or define the material"
+        )
+
+
+def _check_link(link: etree._Element, name: str, summary: URDFSummary, materials: set[str], fail) -> None:
+    where = f"link {name!r}"
+    inertials = link.findall("inertial")
+    if len(inertials) > 1:
+        raise fail(f"{where} has {len(inertials)} <inertial> elements; a link has at most one")
+    if inertials:
+        inertial = inertials[0]
+        _origin(inertial, f"{where}: <inertial>", fail)
+        mass_element = inertial.find("mass")
+        if mass_element is None:
+            raise fail(f"{where}: <inertial> has no <mass value=...>")
+        mass = _number(mass_element, "value", f"{where}: <mass>", fail)
+        inertia_element = inertial.find("inertia")
+        if inertia_element is None:
+            raise fail(f"{where}: <inertial> has no <inertia ixx=... izz=...>")
+        moments = tuple(
+            _number(inertia_element, key, f"{where}: <inertia>", fail)
+            for key in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+        )
+        summary.inertials.append(Inertial(name, mass, moments))
+    for kind in ("visual", "collision"):
+        for shape in link.findall(kind):
+            _origin(shape, f"{where}: <{kind}>", fail)
+            geometry = shape.find("geometry")
+            if geometry is None:
+                raise fail(f"{where}: <{kind}> has no <geometry>")
+            _check_geometry(geometry, f"{where}: <{kind}>", fail)
+            material = shape.find("material")
+            if kind == "visual" and material is not None:
+                _check_material(material, f"{where}: <visual>: <material>", fail, defined=materials, top_level=False)
+
+
+def _check_geometry(geometry: etree._Element, where: str, fail) -> None:
+    shapes = [child.tag for child in geometry]
+    if len(shapes) != 1 or shapes[0] not in _SHAPES:
+        raise fail(f"{where}: <geometry> must hold one of <{'>, <'.join(_SHAPES)}>, got {shapes}")
+    for box in geometry.findall("box"):
+        sizes = _vector(box, "size", f"{where}: <box>", fail)
+        if min(sizes) < 0:
+            raise fail(f"{where}: <box size> must be >= 0, got {sizes}")
+    for element, keys in (("cylinder", ("radius", "length")), ("sphere", ("radius",))):
+        for shape in geometry.findall(element):
+            for key in keys:
+                if _number(shape, key, f"{where}: <{element}>", fail) < 0:
+                    raise fail(f"{where}: <{element} {key}> must be >= 0")
+    for mesh in geometry.findall("mesh"):
+        _required(mesh, "filename", f"{where}: <mesh>", fail)
+        if mesh.get("scale") is not None:
+            _vector(mesh, "scale", f"{where}: <mesh>", fail)
+
+
+def _check_joint(joint: etree._Element, name: str, known_links: set[str], fail) -> tuple[str, str, str]:
+    where = f"joint {name!r}"
+    kind = _required(joint, "type", where, fail)
+    if kind not in JOINT_TYPES:
+        raise fail(f"{where} has type {kind!r}, which is not a URDF joint type ({', '.join(JOINT_TYPES)})")
+    ends = []
+    for end in ("parent", "child"):
+        element = joint.find(end)
+        if element is None:
+            raise fail(f"{where} has no <{end} link=...>")
+        link = _required(element, "link", f"{where}: <{end}>", fail)
+        if link not in known_links:
+            raise fail(f"{where} names {end} link {link!r}, which is not a <link> of the file")
+        ends.append(link)
+    if ends[0] == ends[1]:
+        raise fail(f"{where} connects link {ends[0]!r} to itself")
+    _origin(joint, where, fail)
+    if joint.find("axis") is not None and kind in ("revolute", "continuous", "prismatic", "planar"):
+        axis = _vector(joint.find("axis"), "xyz", f"{where}: <axis>", fail)
+        if math.sqrt(sum(x * x for x in axis)) < 1e-9:
+            raise fail(f"{where} has a zero <axis xyz>; give the direction of the joint, e.g. '0 0 1'")
+    limit = joint.find("limit")
+    if limit is None and kind in _MOVING_WITH_LIMITS:
+        raise fail(f"{where} is {kind} and needs <limit effort=... velocity=... lower=... upper=...>")
+    if limit is not None:
+        values = {
+            key: _number(limit, key, f"{where}: <limit>", fail, default=0.0 if key in ("lower", "upper") else None)
+            for key in ("lower", "upper", "effort", "velocity")
+        }
+        if kind in _MOVING_WITH_LIMITS and values["lower"] > values["upper"]:
+            raise fail(f"{where} has lower limit {values['lower']} > upper limit {values['upper']}; swap them")
+        for key in ("effort", "velocity"):
+            if values[key] < 0:
+                raise fail(f"{where} has a negative {key} limit {values[key]}; limits are magnitudes, >= 0")
+    dynamics = joint.find("dynamics")
+    if dynamics is not None:
+        for key in ("damping", "friction"):
+            if _number(dynamics, key, f"{where}: <dynamics>", fail, default=0.0) < 0:
+                raise fail(f"{where}: <dynamics {key}> must be >= 0")
+    return kind, ends[0], ends[1]
+
+
+def _check_tree(summary: URDFSummary, fail) -> None:
+    """Every link but one root has exactly one parent joint, and all hang on the root."""
+    parent_of: dict[str, str] = {}
+    children: dict[str, list[str]] = {}
+    for joint, (_, parent, child) in summary.joints.items():
+        if child in parent_of:
+            raise fail(f"link {child!r} is the child of two joints ({parent_of[child]!r} and {joint!r})")
+        parent_of[child] = joint
+        children.setdefault(parent, []).append(child)
+    roots = [link for link in summary.links if link not in parent_of]
+    if not roots:
+        raise fail("it has no root link: every link is the child of a joint, so the joints form a cycle")
+    if len(roots) > 1:
+        raise fail(
+            f"it has {len(roots)} root links ({', '.join(map(repr, roots[:10]))}); every link but one must be "
+            "the child of a joint (connect them or remove the extra links)"
+        )
+    reached, stack = {roots[0]}, [roots[0]]
+    while stack:
+        for child in children.get(stack.pop(), []):
+            if child not in reached:
+                reached.add(child)
+                stack.append(child)
+    unreached = [link for link in summary.links if link not in reached]
+    if unreached:
+        raise fail(
+            f"links {', '.join(map(repr, unreached[:10]))} are not connected to the root {roots[0]!r}: "
+            "their joints form a cycle"
+        )
+
+
+def _required(element: etree._Element, attribute: str, where: str, fail) -> str:
+    value = element.get(attribute)
+    if value is None or not value.strip():
+        raise fail(f"{where} has no {attribute!r} attribute")
+    return value
+
+
+def _number(element: etree._Element, attribute: str, where: str, fail, default: float | None = None) -> float:
+    text = element.get(attribute)
+    if text is None:
+        if default is None:
+            raise fail(f"{where} has no {attribute!r} attribute")
+        return default
+    try:
+        value = float(text)
+    except ValueError:
+        raise fail(f"{where} {attribute}={text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise fail(f"{where} {attribute}={text!r} is not finite; give a finite number")
+    return value
+
+
+def _vector(element: etree._Element, attribute: str, where: str, fail, default: str | None = None) -> list[float]:
+    text = element.get(attribute, default)
+    if text is None:
+        raise fail(f"{where} has no {attribute!r} attribute")
+    parts = text.split()
+    if len(parts) != 3:
+        raise fail(f"{where} {attribute}={text!r} must be three numbers separated by spaces")
+    try:
+        values = [float(part) for part in parts]
+    except ValueError:
+        raise fail(f"{where} {attribute}={text!r} must be three numbers separated by spaces") from None
+    if not all(math.isfinite(value) for value in values):
+        raise fail(f"{where} {attribute}={text!r} has NaN or inf; give finite numbers")
+    return values
+
+
+def _origin(element: etree._Element, where: str, fail) -> None:
+    origins = element.findall("origin")
+    if len(origins) > 1:
+        raise fail(f"{where} has {len(origins)} <origin> elements; give at most one")
+    for origin in origins:
+        _vector(origin, "xyz", f"{where}: <origin>", fail, default="0 0 0")
+        _vector(origin, "rpy", f"{where}: <origin>", fail, default="0 0 0")

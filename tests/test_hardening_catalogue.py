@@ -1,0 +1,206 @@
+"""The bad-input catalogue: every case of the ``tests/test_hardening_<category>.py`` modules is
+a row of ``docs/bad_input.md``, and this module checks that the table and the cases agree.
+
+A case is one kind of bad input or fault, what to do to produce it, and what the user gets: a
+package error (its class and a fragment of its message), a package warning, or, for the
+command line, exit code 2 with a one-line message. Each case runs under a 20 s guard against
+hangs. Regenerate the table after adding cases with::
+
+    PYTHONPATH=. python tests/test_hardening_catalogue.py
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib
+import io
+import re
+import signal
+import sys
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from puma_control.errors import PumaControlError
+
+CATEGORIES = ("urdf",)
+"""The categories, in the order of the table; each has a module ``test_hardening_<name>.py``."""
+
+GUARD_SECONDS = 20
+"""Longest time a case may take before it counts as a hang, in [s]."""
+
+DOC = Path(__file__).resolve().parent.parent / "docs" / "bad_input.md"
+
+
+class CommandFailed(Exception):
+    """The command line exited with a non-zero code (raised by :func:`run_cli`)."""
+
+    def __init__(self, code: int, stderr: str) -> None:
+        super().__init__(f"exit {code}: {stderr}")
+        self.code = code
+        self.stderr = stderr
+
+
+@dataclass(frozen=True)
+class Case:
+    """One row of the catalogue.
+
+    Attributes:
+        bad_input: What is wrong, in words (the table's first column).
+        action: Does the bad thing, given a fresh temporary folder.
+        expected: The error class the user gets (a package error), a package warning class,
+            or :class:`CommandFailed` for the command line.
+        fragment: Text the message must contain.
+        check: Further assertions on the raised error (for example the partial result).
+    """
+
+    bad_input: str
+    action: Callable[[Path], object]
+    expected: type[BaseException]
+    fragment: str
+    check: Callable[[BaseException], None] | None = None
+
+
+def run_cli(*args: str) -> None:
+    """Run ``puma-control ARGS``; raise :class:`CommandFailed` on a non-zero exit code.
+
+    Args:
+        args: The command-line arguments.
+    """
+    from puma_control.cli import main
+
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        try:
+            code = main(list(args))
+        except SystemExit as exc:  # argparse's usage errors
+            code = int(exc.code or 0)
+    if code:
+        raise CommandFailed(code, err.getvalue())
+
+
+@contextlib.contextmanager
+def hang_guard(seconds: int = GUARD_SECONDS) -> Iterator[None]:
+    """Fail with ``TimeoutError`` if the body runs longer than ``seconds`` (a hang, not a
+    speed measurement).
+
+    Args:
+        seconds: Allowed time, in [s].
+    """
+
+    def expire(signum, frame):
+        raise TimeoutError(f"no answer within {seconds} s")
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.alarm(seconds)
+    try:
+        yield
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def check_case(case: Case, tmp_path: Path) -> None:
+    """Run one case and check that the user gets what the catalogue says.
+
+    Args:
+        case: The case.
+        tmp_path: A fresh temporary folder.
+    """
+    with hang_guard():
+        if issubclass(case.expected, Warning):
+            with pytest.warns(case.expected) as record:
+                case.action(tmp_path)
+            assert any(case.fragment in str(w.message) for w in record), [str(w.message) for w in record]
+            return
+        with pytest.raises(case.expected) as info:
+            case.action(tmp_path)
+    error = info.value
+    if case.expected is CommandFailed:
+        assert error.code == 2, error.stderr
+        lines = error.stderr.strip().splitlines()
+        assert lines and "Traceback" not in error.stderr, error.stderr
+        assert case.fragment in lines[-1], error.stderr
+    else:
+        assert isinstance(error, PumaControlError), f"{type(error).__name__} is not a package error"
+        assert case.fragment in str(error), str(error)
+    if case.check is not None:
+        case.check(error)
+
+
+def case_ids(cases: list[Case]) -> list[str]:
+    """Short test ids of the cases: their bad-input text, made identifier-like.
+
+    Args:
+        cases: The cases of one category.
+    """
+    return [re.sub(r"[^A-Za-z0-9]+", "_", case.bad_input).strip("_")[:60] for case in cases]
+
+
+def all_cases() -> dict[str, list[Case]]:
+    """Category -> its cases, from the ``test_hardening_<category>`` modules."""
+    here = str(Path(__file__).resolve().parent)
+    if here not in sys.path:
+        sys.path.insert(0, here)
+    return {name: importlib.import_module(f"test_hardening_{name}").CASES for name in CATEGORIES}
+
+
+def _escape(text: str) -> str:
+    return text.replace("|", "\\|").replace("\n", " ")
+
+
+def render_catalogue() -> str:
+    """The Markdown table of every case, by category, with the counts."""
+    cases = all_cases()
+    total = sum(len(rows) for rows in cases.values())
+    lines = [
+        "# Bad input and faults: what the user gets",
+        "",
+        "Every row is a test (`tests/test_hardening_<category>.py`, one parametrised case per row);",
+        "`tests/test_hardening_catalogue.py` checks that this table matches them. Errors are the",
+        "package's own (`puma_control.errors`); the message names what was wrong and what to do.",
+        "The command line prints one line `puma-control: error: ...` and exits with code 2.",
+        "Each case answers within 20 s. Regenerate with",
+        "`PYTHONPATH=. python tests/test_hardening_catalogue.py`.",
+        "",
+        "Limits: a URDF file has at most 10 MB, 1000 links and 1000 joints, and 100 000 XML",
+        "elements (`puma_control.model.urdf_checks`).",
+        "",
+        "Inertias that break the triangle inequality, and rotational inertia on a massless link,",
+        "are errors by default; `PinocchioModel.from_urdf(..., strict_inertia=False)` turns them",
+        "into a `PhysicalConsistencyWarning`.",
+        "",
+        "| Category | Cases |",
+        "|---|---|",
+    ]
+    lines += [f"| {name} | {len(rows)} |" for name, rows in cases.items()]
+    lines += [f"| **total** | **{total}** |", ""]
+    number = 0
+    for name, rows in cases.items():
+        lines += [f"## {name}", "", "| # | Bad input | What the user gets |", "|---|---|---|"]
+        for case in rows:
+            number += 1
+            gets = (
+                f"exit code 2, `{_escape(case.fragment)}`"
+                if case.expected is CommandFailed
+                else f"`{case.expected.__name__}`: `{_escape(case.fragment)}`"
+            )
+            lines.append(f"| {number} | {_escape(case.bad_input)} | {gets} |")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def test_the_catalogue_in_the_docs_matches_the_cases():
+    assert DOC.read_text() == render_catalogue(), "docs/bad_input.md is stale: run tests/test_hardening_catalogue.py"
+
+
+def test_every_bad_input_is_described_once():
+    texts = [(name, case.bad_input) for name, rows in all_cases().items() for case in rows]
+    assert len(texts) == len(set(texts))
+
+
+if __name__ == "__main__":
+    DOC.write_text(render_catalogue())
+    print(f"wrote {DOC}")
