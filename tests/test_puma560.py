@@ -26,7 +26,7 @@ CONFIGURATIONS = {
     "qs": [0, 0, -np.pi / 2, 0, 0, 0],
     "qn": [0, np.pi / 4, np.pi, 0, np.pi / 4, 0],
 }
-MASSES = [0.0, 17.4, 4.8, 0.82, 0.34, 0.09]
+MASSES = [1.0, 17.4, 4.8, 0.82, 0.34, 0.09]  # link 1: the portable files' 1 kg on its axis
 FK_TOL = 1e-12  # [m]; products of a handful of exact rotations
 
 
@@ -106,10 +106,12 @@ def test_planar_and_true_differ_exactly_where_the_parameter_file_says():
 def test_true_com_positions_match_the_table():
     table = [(0, 0, 0), (-0.3638, 0.006, 0.2275), (-0.0203, -0.0141, 0.070), (0, 0.019, 0), (0, 0, 0), (0, 0, 0.032)]
     model = load_puma("true", "free")
-    # Link 1 is massless (its COM is undefined); only its inertia about joint 1 matters.
+    # Link 1 is massless in the table; the files give it 1 kg on joint 1's axis and move 0.01
+    # of its vertical moment onto link 3 (see test_portable_urdf.py).
     link1 = model.pinocchio_model.inertias[1]
-    assert link1.mass == 0.0
-    assert link1.inertia[2, 2] == pytest.approx(0.35, abs=1e-15)
+    assert link1.mass == 1.0
+    np.testing.assert_allclose(link1.lever, [0.0, 0.0, 0.67183], atol=1e-15)
+    assert link1.inertia[2, 2] == pytest.approx(0.35 - 0.01, abs=1e-15)
     for link, com in list(enumerate(table))[1:]:
         np.testing.assert_allclose(model.body_coms[link], _joint_frame_com_of_dh_com(link, com), atol=1e-12)
 

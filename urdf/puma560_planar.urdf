@@ -21,8 +21,8 @@
   <link name="link1">
     <inertial>
       <origin xyz="0.0 0.0 0.67183" rpy="1.5707963267948966 -0.0 0.0"/>
-      <mass value="0.0"/>
-      <inertia ixx="0.0" ixy="0.0" ixz="0.0" iyy="0.35" iyz="0.0" izz="0.0"/>
+      <mass value="1.0"/>
+      <inertia ixx="0.2" ixy="0.0" ixz="0.0" iyy="0.34" iyz="0.0" izz="0.2"/>
     </inertial>
     <visual name="link1_cylinder_0">
       <geometry>
@@ -57,7 +57,7 @@
     <inertial>
       <origin xyz="0.0 0.07 0.15005" rpy="-1.5707963267948966 -0.0 0.0"/>
       <mass value="4.8"/>
-      <inertia ixx="0.066" ixy="0.0" ixz="0.0" iyy="0.086" iyz="0.0" izz="0.0125"/>
+      <inertia ixx="0.076" ixy="0.0" ixz="0.0" iyy="0.086" iyz="0.0" izz="0.0225"/>
     </inertial>
     <visual name="link3_cylinder_0">
       <geometry>

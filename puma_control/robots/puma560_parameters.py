@@ -115,7 +115,22 @@ TRUE_COM_INERTIALS: tuple[LinkInertial, ...] = (
     LinkInertial(0.34, (0.0, 0.0, 0.0), (0.3e-3, 0.4e-3, 0.3e-3)),
     LinkInertial(0.09, (0.0, 0.0, 0.032), (0.15e-3, 0.15e-3, 0.04e-3)),
 )
-"""Link mass properties of the real arm ("true COM")."""
+"""Link mass properties of the real arm ("true COM"), as published. Two rows are not
+physically realisable: link 1 is massless with one non-zero moment, and link 3's moments
+break the triangle inequality (0.066 + 0.0125 < 0.086). :func:`portable_inertials` gives an
+equivalent set that every URDF consumer accepts."""
+
+INERTIA_TRANSFER = 0.01
+"""Moment, in [kg m^2], moved from link 1's vertical moment onto link 3's two moments
+perpendicular to joint 3 by :func:`portable_inertials`."""
+
+LINK1_MASS = 1.0
+"""Mass given to link 1 by :func:`portable_inertials`, in [kg], on the joint-1 axis. Any
+positive mass there is invisible to the joint-space dynamics: the point never moves."""
+
+LINK1_HORIZONTAL_MOMENT = 0.2
+"""Link 1's two horizontal moments about its COM in :func:`portable_inertials`, in [kg m^2];
+joint 1 turns only about the vertical, so they do not enter the dynamics either."""
 
 PLANAR_COM_CHANGES: dict[int, tuple[int, float]] = {
     # link index (0-based) -> (COM component, new value)
@@ -162,3 +177,29 @@ def link_inertials(variant: str) -> tuple[LinkInertial, ...]:
             rows[index] = LinkInertial(rows[index].mass, tuple(com), rows[index].inertia_diagonal)  # type: ignore[arg-type]
         return tuple(rows)
     raise unknown_name("variant", variant, VARIANTS)
+
+
+def portable_inertials(variant: str) -> tuple[LinkInertial, ...]:
+    """Physically valid link mass properties with exactly the joint-space dynamics of
+    :func:`link_inertials` (what the URDF files contain).
+
+    Joint 1's axis (world z) is always perpendicular to joint 3's, so link 3's angular
+    velocity is ``q1' z0 + (q2' + q3') z2`` with ``z0 . z2 = 0``. Adding ``dI (1 - a a^T)``
+    (``a`` = joint 3's axis, DH frame 3's y) to link 3's inertia adds ``dI q1'^2 / 2`` to the
+    kinetic energy, which removing ``dI`` from link 1's vertical moment (DH frame 1's y) takes
+    back; link 1 gets a positive mass on its axis and horizontal moments, which never move.
+    The Lagrangian, hence H, C and g of the 3- and 6-DOF arms, is unchanged.
+
+    Args:
+        variant: ``"true"`` or ``"planar"``.
+
+    Returns:
+        Six rows, each with positive mass and positive moments that satisfy the triangle
+        inequality.
+    """
+    rows = list(link_inertials(variant))
+    vertical = round(rows[0].inertia_diagonal[1] - INERTIA_TRANSFER, 12)  # 0.34, not 0.33999999999999997
+    rows[0] = LinkInertial(LINK1_MASS, (0.0, 0.0, 0.0), (LINK1_HORIZONTAL_MOMENT, vertical, LINK1_HORIZONTAL_MOMENT))
+    ixx, iyy, izz = rows[2].inertia_diagonal
+    rows[2] = LinkInertial(rows[2].mass, rows[2].com, (ixx + INERTIA_TRANSFER, iyy, izz + INERTIA_TRANSFER))
+    return tuple(rows)

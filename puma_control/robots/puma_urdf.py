@@ -11,6 +11,11 @@ frame to DH frame ``i``, and link ``i``'s COM and inertia, given in DH frame ``i
 through the same transform. Fixed frames: ``ee`` is DH frame 6 (tool flange) and
 ``wrist_center`` is the intersection of the wrist axes, attached to link 3 with DH frame 3's
 axes, so that it stays put when the wrist turns.
+
+The inertials are :func:`~puma_control.robots.puma560_parameters.portable_inertials`: the
+published table with link 1 given a mass and 0.01 kg m^2 moved from its vertical moment onto
+link 3's moments perpendicular to joint 3, so that every link is physically valid (MuJoCo and
+Drake load the files as they are) and the joint-space dynamics are those of the table.
 """
 
 from __future__ import annotations
@@ -20,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from puma_control.robots.puma560_parameters import DH_TABLE, VARIANTS, DHRow, link_inertials
+from puma_control.robots.puma560_parameters import DH_TABLE, VARIANTS, DHRow, portable_inertials
 
 UNLIMITED = 1e6
 """Effort [N m] and velocity [rad/s] limit written to the URDF. The parameter table gives
@@ -83,7 +88,7 @@ def build_puma_urdf(variant: str):  # -> yourdfpy.URDF
     """
     import yourdfpy as y
 
-    inertials = link_inertials(variant)
+    inertials = portable_inertials(variant)
     materials = [
         y.Material(name=f"{name}_colour", color=y.Color(rgba=np.array(rgba))) for name, rgba in _COLOURS.items()
     ]
