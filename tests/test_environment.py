@@ -15,7 +15,6 @@ import pytest
 
 from puma_control.environment import (
     DEFAULT_CONTACT_STIFFNESS,
-    REFERENCE_EE_MASS,
     AppliedWrench,
     Constant,
     EndEffectorState,
@@ -331,7 +330,7 @@ def test_static_penetration_exact_on_an_axis():
     """Axis-aligned plane through the origin: the depth is exactly d, the force exactly k d."""
     ee = ee_state([0.25, -0.5, -3e-3])
     for wall, state in (
-        (PenaltyWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]), np.zeros(0)),
+        (PenaltyWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], damping=300.0), np.zeros(0)),
         (PrescribedForceWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 7.0), np.zeros(2)),
         (SpringWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]), np.zeros(2)),
     ):
@@ -354,10 +353,10 @@ def test_a_moving_wall_drives_the_depth_rate():
 
 
 def test_defaults_and_normalised_normal():
-    wall = PenaltyWall([0.0, 0.0, 0.0], [0.0, 0.0, 2.0])
+    wall = PenaltyWall([0.0, 0.0, 0.0], [0.0, 0.0, 2.0], ee_mass=13.42)
     np.testing.assert_array_equal(wall.normal, [0.0, 0.0, 1.0])
     assert wall.stiffness == DEFAULT_CONTACT_STIFFNESS
-    assert wall.damping == pytest.approx(2.0 * math.sqrt(DEFAULT_CONTACT_STIFFNESS * REFERENCE_EE_MASS))
+    assert wall.damping == pytest.approx(2.0 * math.sqrt(DEFAULT_CONTACT_STIFFNESS * 13.42))  # ~733 N s/m
     body = SpringWall([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], mass=2.0)
     assert body.damping == pytest.approx(critical_damping(DEFAULT_CONTACT_STIFFNESS, 2.0))
     assert PrescribedForceWall([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 5.0, damping=0.0).damping == 0.0
@@ -370,11 +369,13 @@ def test_defaults_and_normalised_normal():
 @pytest.mark.parametrize(
     ("build", "match"),
     [
-        (lambda: PenaltyWall([0.0, 0.0, 0.0], [0.0, 0.0, 0.0]), "normal must be a non-zero"),
-        (lambda: PenaltyWall([0.0, 0.0], [0.0, 0.0, 1.0]), "point must have shape"),
-        (lambda: PenaltyWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], stiffness=-1.0), "stiffness"),
+        (lambda: PenaltyWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0]), "ee_mass"),
+        (lambda: PenaltyWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], ee_mass=0.0), "ee_mass"),
+        (lambda: PenaltyWall([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], ee_mass=1.0), "normal must be a non-zero"),
+        (lambda: PenaltyWall([0.0, 0.0], [0.0, 0.0, 1.0], ee_mass=1.0), "point must have shape"),
+        (lambda: PenaltyWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], stiffness=-1.0, ee_mass=1.0), "stiffness"),
         (lambda: PenaltyWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], damping=-1.0), "damping"),
-        (lambda: PenaltyWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], name="a.b"), "name"),
+        (lambda: PenaltyWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], name="a.b", ee_mass=1.0), "name"),
         (lambda: SpringWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], mass=0.0), "mass"),
         (lambda: SpringWall([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], ground_stiffness=-5.0), "ground_stiffness"),
         (lambda: PrescribedForceWall([0, 0, 0], [0, 0, 1], 1.0, ground_damping=np.nan), "ground_damping"),
@@ -561,7 +562,7 @@ def test_applied_wrench_checks_a_callable_when_called():
 
 def test_elements_follow_the_protocol():
     for element in (
-        PenaltyWall([0, 0, 0], [0, 0, 1]),
+        PenaltyWall([0, 0, 0], [0, 0, 1], ee_mass=1.0),
         PrescribedForceWall([0, 0, 0], [0, 0, 1], 1.0),
         SpringWall([0, 0, 0], [0, 0, 1]),
         AppliedWrench([0.0, 0.0, 1.0]),
@@ -571,7 +572,7 @@ def test_elements_follow_the_protocol():
 
 def test_environment_sums_separates_stacks_and_prefixes():
     rng = np.random.default_rng(SEED + 7)
-    fixed = PenaltyWall([0.0, 0.0, 1e-3], [0.0, 0.0, 1.0], name="floor")  # 1 mm deep
+    fixed = PenaltyWall([0.0, 0.0, 1e-3], [0.0, 0.0, 1.0], name="floor", ee_mass=13.42)  # 1 mm deep
     pushing = PrescribedForceWall([2e-3, 0.0, 0.0], [-1.0, 0.0, 0.0], Constant(20.0), name="pusher")
     disturbance = AppliedWrench([10.0, -20.0, 30.0, 1.0, 2.0, 3.0], frame="ee")
     spring = SpringWall([0.0, 1e-3, 0.0], [0.0, -1.0, 0.0], name="spring")
@@ -611,4 +612,4 @@ def test_environment_sums_separates_stacks_and_prefixes():
 
 def test_environment_rejects_duplicate_names():
     with pytest.raises(InvalidInputError, match="unique"):
-        Environment([PenaltyWall([0, 0, 0], [0, 0, 1]), PenaltyWall([1, 0, 0], [1, 0, 0])])
+        Environment([PenaltyWall([0, 0, 0], [0, 0, 1], damping=1.0), PenaltyWall([1, 0, 0], [1, 0, 0], damping=1.0)])

@@ -205,7 +205,9 @@ def test_pushing_into_a_wall_measures_a_positive_contact_force_equal_to_k_times_
     plant = load_puma()
     q_start = np.array([0.0, np.pi / 4, -np.pi])
     p_start = plant.frame_position(q_start)
-    wall = PenaltyWall(point=p_start + np.array([0.01, 0.0, 0.0]), normal=[-1.0, 0.0, 0.0], stiffness=1e4)
+    wall = PenaltyWall(
+        point=p_start + np.array([0.01, 0.0, 0.0]), normal=[-1.0, 0.0, 0.0], stiffness=1e4, ee_mass=13.42
+    )
 
     class PushX:  # task-space spring toward a point 3 cm beyond the start, plus gravity
         def reset(self, t0, measurement):

@@ -23,7 +23,6 @@ Example:
 from puma_control.environment.base import EndEffectorState, Environment, EnvironmentElement
 from puma_control.environment.penalty import (
     DEFAULT_CONTACT_STIFFNESS,
-    REFERENCE_EE_MASS,
     ContactState,
     PenaltyContact,
     PenaltyWall,
@@ -36,7 +35,6 @@ from puma_control.trajectories.profiles import Constant, Profile, Ramp, Step, St
 
 __all__ = [
     "DEFAULT_CONTACT_STIFFNESS",
-    "REFERENCE_EE_MASS",
     "AppliedWrench",
     "Constant",
     "ContactState",

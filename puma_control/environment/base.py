@@ -72,7 +72,13 @@ class EnvironmentElement(Protocol):
 
     def log(self, t: float, ee: EndEffectorState, state: np.ndarray) -> dict[str, float | np.ndarray]:
         """Signals to record at this instant (state, penetration, force magnitude, ...);
-        the same keys and shapes every call."""
+        the same keys and shapes every call.
+
+        Args:
+            t: Time, in [s].
+            ee: End-effector state.
+            state: The element's state, shape (state_size,).
+        """
         ...
 
 
@@ -104,7 +110,13 @@ class Environment:
 
     def evaluate(self, t: float, ee: EndEffectorState, state: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Total wrench ``f_ext`` (6,), the contact part of it (6,) and the stacked state
-        derivative (state_size,)."""
+        derivative (state_size,).
+
+        Args:
+            t: Time, in [s].
+            ee: End-effector state.
+            state: The stacked states of the elements, shape (state_size,).
+        """
         total = np.zeros(6)
         contact = np.zeros(6)
         derivative = np.empty(self.state_size)
@@ -117,7 +129,13 @@ class Environment:
         return total, contact, derivative
 
     def log(self, t: float, ee: EndEffectorState, state: np.ndarray) -> dict[str, float | np.ndarray]:
-        """Every element's signals, keys prefixed by the element's name (``"wall.force"``)."""
+        """Every element's signals, keys prefixed by the element's name (``"wall.force"``).
+
+        Args:
+            t: Time, in [s].
+            ee: End-effector state.
+            state: The stacked states of the elements, shape (state_size,).
+        """
         out: dict[str, float | np.ndarray] = {}
         for element, part in zip(self.elements, self._slices, strict=False):
             for key, value in element.log(t, ee, state[part]).items():

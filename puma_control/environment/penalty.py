@@ -20,15 +20,18 @@ component along :math:`-n` is the normal force magnitude logged as ``force``. Th
 at the end-effector origin, so it applies no torque.
 
 Default gains: a contact stiffness ``DEFAULT_CONTACT_STIFFNESS = 1e4`` [N/m] (1 mm of
-penetration per 10 N, stiff enough to read as a wall next to the report's task-space gains of
-100-1000 [N/m], soft enough for 1 ms steps) and a damping that makes the contact critically
-damped for the mass that bounces on it, :func:`critical_damping`. For the fixed wall that mass
-is the end-effector's apparent mass, ``REFERENCE_EE_MASS = 13.42`` [kg] (the report's
-:math:`H_p^{1,1}` of the PUMA 560 at the impedance study's start): ``c = 2 sqrt(k m) ~ 733``
-[N s/m]. The contact mode then has :math:`\\omega = \\sqrt{k/m} \\approx 27` [rad/s],
+penetration per 10 N, stiff enough to read as a wall next to task-space gains of 100-1000
+[N/m], soft enough for 1 ms steps) and a damping that makes the contact critically damped for
+the mass that bounces on it, :func:`critical_damping`. For the fixed wall that mass is the
+end-effector's apparent mass along the normal, which depends on the arm and its pose, so the
+wall takes it as ``ee_mass`` (or an explicit ``damping``): for example
+:func:`puma_control.controllers.gains.apparent_mass` of the controller's model at the start
+pose. For the PUMA 560 at the report's impedance start, 13.42 [kg], ``c = 2 sqrt(k m) ~ 733``
+[N s/m]; the contact mode then has :math:`\\omega = \\sqrt{k/m} \\approx 27` [rad/s],
 :math:`\\omega\\,dt \\approx 0.03` at ``dt = 1 ms``: RK4 resolves it with a wide margin (its
-stability limit is :math:`|\\lambda| dt \\lesssim 2.8`). A lighter end-effector, or a stiffer
-contact, raises :math:`\\omega` and :math:`c/m`; keep both times ``dt`` well below 2.8.
+stability limit is :math:`|\\lambda| dt \\lesssim 2.8`). A lighter end-effector (1-4 kg for a
+Panda or a 6-DOF PUMA), or a stiffer contact, raises :math:`\\omega` and :math:`c/m`; keep
+both times ``dt`` well below 2.8.
 """
 
 from __future__ import annotations
@@ -44,7 +47,6 @@ from puma_control.validation import as_positive_scalar, as_vector
 
 __all__ = [
     "DEFAULT_CONTACT_STIFFNESS",
-    "REFERENCE_EE_MASS",
     "ContactState",
     "PenaltyContact",
     "PenaltyWall",
@@ -54,9 +56,6 @@ __all__ = [
 
 #: Default contact stiffness of every wall, in [N/m].
 DEFAULT_CONTACT_STIFFNESS = 1.0e4
-#: Apparent mass of the PUMA 560's end-effector along the impedance study's x-axis at its
-#: start configuration (the report's :math:`H_p^{1,1}`), in [kg]; used for default dampings.
-REFERENCE_EE_MASS = 13.42
 
 
 def critical_damping(stiffness: float, mass: float) -> float:
@@ -147,7 +146,11 @@ class PenaltyContact:
         return ContactState(depth, depth_rate, force, depth > 0.0)
 
     def wrench(self, force: float) -> np.ndarray:
-        """``f_ext = [force * n; 0]`` for a normal force magnitude in [N], world axes, (6,)."""
+        """``f_ext = [force * n; 0]`` for a normal force magnitude in [N], world axes, (6,).
+
+        Args:
+            force: Normal force magnitude, in [N].
+        """
         out = np.zeros(6)
         if force:
             out[:3] = force * self.normal
@@ -155,7 +158,11 @@ class PenaltyContact:
 
 
 def unit_normal(normal: object) -> np.ndarray:
-    """``normal`` as a read-only unit vector (3,); raises InvalidInputError for a zero vector."""
+    """``normal`` as a read-only unit vector (3,); raises InvalidInputError for a zero vector.
+
+    Args:
+        normal: Any non-zero vector, shape (3,).
+    """
     n = as_vector(normal, 3, "normal")
     length = float(np.linalg.norm(n))
     if length < 1e-12:
@@ -167,7 +174,11 @@ def unit_normal(normal: object) -> np.ndarray:
 
 def check_name(name: object) -> str:
     """An element name: a non-empty string without ``.`` (it prefixes log keys as
-    ``name.key``)."""
+    ``name.key``).
+
+    Args:
+        name: The candidate name.
+    """
     if not isinstance(name, str) or not name or "." in name:
         raise InvalidInputError(f"name must be a non-empty string without '.', got {name!r}")
     return name
@@ -213,9 +224,13 @@ class PenaltyWall(SurfaceProperties):
         normal: Surface normal pointing out of the wall toward the robot, (3,) (normalised).
         stiffness: Contact stiffness, in [N/m].
         damping: Contact damping, in [N s/m]; ``None`` gives
-            ``critical_damping(stiffness, REFERENCE_EE_MASS)`` (about 733 for the default
-            stiffness): no bounce for the PUMA's end-effector.
+            ``critical_damping(stiffness, ee_mass)``: no bounce for that end-effector.
         name: Prefix of its logged signals.
+        ee_mass: Apparent mass of the end-effector along the normal, in [kg], > 0, used when
+            ``damping`` is None (for example ``gains.apparent_mass(model, q0, normal)``).
+
+    Raises:
+        InvalidInputError: Neither ``damping`` nor ``ee_mass`` given, or a bad value.
 
     Logged signals: ``offset`` (always 0, [m], for uniformity with the moving walls),
     ``depth`` [m], ``force`` (normal force magnitude, [N]), ``in_contact`` (0.0 or 1.0).
@@ -230,10 +245,18 @@ class PenaltyWall(SurfaceProperties):
         stiffness: float = DEFAULT_CONTACT_STIFFNESS,
         damping: float | None = None,
         name: str = "wall",
+        *,
+        ee_mass: float | None = None,
     ) -> None:
         self.name = check_name(name)
         k = as_positive_scalar(stiffness, "stiffness")
-        c = critical_damping(k, REFERENCE_EE_MASS) if damping is None else damping
+        if damping is None and ee_mass is None:
+            raise InvalidInputError(
+                "PenaltyWall needs its damping [N s/m] or the end-effector's apparent mass along the normal, "
+                "ee_mass [kg] (for example puma_control.controllers.gains.apparent_mass(model, q0, normal)), "
+                "for a critically damped contact"
+            )
+        c = critical_damping(k, as_positive_scalar(ee_mass, "ee_mass")) if damping is None else damping
         self.surface = PenaltyContact(point, normal, k, c)
 
     @property
@@ -246,15 +269,31 @@ class PenaltyWall(SurfaceProperties):
         return np.zeros(0)
 
     def contact_state(self, ee: EndEffectorState) -> ContactState:
-        """Depth, depth rate and normal force at this instant."""
+        """Depth, depth rate and normal force at this instant.
+
+        Args:
+            ee: End-effector state (position and linear velocity are used).
+        """
         return self.surface.evaluate(ee)
 
     def evaluate(self, t: float, ee: EndEffectorState, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``f_ext`` in world axes, (6,), and an empty derivative, (0,)."""
+        """``f_ext`` in world axes, (6,), and an empty derivative, (0,).
+
+        Args:
+            t: Time, in [s].
+            ee: End-effector state.
+            state: The element's state, shape (state_size,).
+        """
         return self.surface.wrench(self.surface.evaluate(ee).force), np.zeros(0)
 
     def log(self, t: float, ee: EndEffectorState, state: np.ndarray) -> dict[str, float | np.ndarray]:
-        """``offset``, ``depth``, ``force``, ``in_contact``."""
+        """``offset``, ``depth``, ``force``, ``in_contact``.
+
+        Args:
+            t: Time, in [s].
+            ee: End-effector state.
+            state: The element's state, shape (state_size,).
+        """
         contact = self.surface.evaluate(ee)
         return {
             "offset": 0.0,

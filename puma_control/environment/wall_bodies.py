@@ -192,7 +192,13 @@ class PrescribedForceWall(_WallBody):
 
     def log(self, t: float, ee: EndEffectorState, state: np.ndarray) -> dict[str, float | np.ndarray]:
         """``offset``, ``velocity``, ``depth``, ``force``, ``in_contact`` and
-        ``applied_force``."""
+        ``applied_force``.
+
+        Args:
+            t: Time, in [s].
+            ee: End-effector state.
+            state: The element's state, shape (state_size,).
+        """
         out = super().log(t, ee, state)
         out["applied_force"] = self.applied_force(t)
         return out

@@ -76,7 +76,12 @@ class AppliedWrench:
         return np.zeros(0)
 
     def wrench(self, t: float, ee: EndEffectorState) -> np.ndarray:
-        """``f_ext = [force; torque]`` in world axes at time ``t`` in [s], (6,)."""
+        """``f_ext = [force; torque]`` in world axes at time ``t`` in [s], (6,).
+
+        Args:
+            t: Time, in [s].
+            ee: End-effector state (its rotation is used for end-effector axes).
+        """
         value = np.asarray(self.profile(t), dtype=np.float64)
         out = np.zeros(6)
         if value.shape == (3,):
@@ -95,11 +100,23 @@ class AppliedWrench:
         return out
 
     def evaluate(self, t: float, ee: EndEffectorState, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``f_ext`` in world axes, (6,), and an empty derivative, (0,)."""
+        """``f_ext`` in world axes, (6,), and an empty derivative, (0,).
+
+        Args:
+            t: Time, in [s].
+            ee: End-effector state.
+            state: The element's state, shape (state_size,).
+        """
         return self.wrench(t, ee), np.zeros(0)
 
     def log(self, t: float, ee: EndEffectorState, state: np.ndarray) -> dict[str, float | np.ndarray]:
-        """``force`` (3,) [N] and ``torque`` (3,) [N m], world axes."""
+        """``force`` (3,) [N] and ``torque`` (3,) [N m], world axes.
+
+        Args:
+            t: Time, in [s].
+            ee: End-effector state.
+            state: The element's state, shape (state_size,).
+        """
         out = self.wrench(t, ee)
         return {"force": out[:3].copy(), "torque": out[3:].copy()}
 

@@ -37,7 +37,11 @@ def urdf_directory() -> Path:
 
 
 def puma_urdf_path(variant: str = "true") -> Path:
-    """Path of the 6-DOF URDF file of a PUMA 560 variant (``"true"`` or ``"planar"``)."""
+    """Path of the 6-DOF URDF file of a PUMA 560 variant (``"true"`` or ``"planar"``).
+
+    Args:
+        variant: ``"true"`` (real COM positions) or ``"planar"`` (COMs in one plane).
+    """
     if variant not in VARIANTS:
         raise unknown_name("variant", variant, VARIANTS)
     return urdf_directory() / URDF_FILENAMES[variant]
@@ -75,7 +79,12 @@ def load_puma(variant: str = "true", wrist: str = "locked") -> PinocchioModel:
 
 
 def puma_configuration(name: str, dof: int = 3) -> np.ndarray:
-    """A named PUMA configuration (qz, qr, qs, qn) in [rad], for the 3- or 6-DOF arm."""
+    """A named PUMA configuration (qz, qr, qs, qn) in [rad], for the 3- or 6-DOF arm.
+
+    Args:
+        name: Configuration name: ``"qz"``, ``"qr"``, ``"qs"`` or ``"qn"``.
+        dof: 3 (wrist locked: the first three angles) or 6.
+    """
     if name not in NAMED_CONFIGURATIONS:
         raise unknown_name("configuration", name, list(NAMED_CONFIGURATIONS))
     if dof not in (3, 6):
@@ -85,7 +94,12 @@ def puma_configuration(name: str, dof: int = 3) -> np.ndarray:
 
 def puma_friction(nv: int = 3, smoothing: float = 1e-3) -> JointFriction:
     """Link-side friction of the PUMA 560's first ``nv`` joints from the drive-train table:
-    viscous ``G^2 B``, Coulomb ``|G| Tc``."""
+    viscous ``G^2 B``, Coulomb ``|G| Tc``.
+
+    Args:
+        nv: Number of joints, from joint 1 (3 or 6).
+        smoothing: Velocity scale of the smoothed Coulomb sign, in [rad/s], > 0.
+    """
     rows = DRIVE_TRAIN[:nv]
     return JointFriction(
         viscous=np.array([r.link_viscous for r in rows]),
@@ -96,5 +110,9 @@ def puma_friction(nv: int = 3, smoothing: float = 1e-3) -> JointFriction:
 
 
 def puma_armature(nv: int = 3) -> np.ndarray:
-    """Reflected rotor inertia ``G^2 Jm`` of the PUMA 560's first ``nv`` joints, in [kg m^2]."""
+    """Reflected rotor inertia ``G^2 Jm`` of the PUMA 560's first ``nv`` joints, in [kg m^2].
+
+    Args:
+        nv: Number of joints, from joint 1 (3 or 6).
+    """
     return np.array([row.armature for row in DRIVE_TRAIN[:nv]])

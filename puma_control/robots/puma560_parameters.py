@@ -166,7 +166,11 @@ VARIANTS = ("true", "planar")
 
 
 def link_inertials(variant: str) -> tuple[LinkInertial, ...]:
-    """Link mass properties of the named variant (``"true"`` or ``"planar"``)."""
+    """Link mass properties of the named variant (``"true"`` or ``"planar"``).
+
+    Args:
+        variant: ``"true"`` or ``"planar"``.
+    """
     if variant == "true":
         return TRUE_COM_INERTIALS
     if variant == "planar":

@@ -153,7 +153,11 @@ def build_puma_urdf(variant: str):  # -> yourdfpy.URDF
 
 
 def puma_urdf_string(variant: str) -> str:
-    """The URDF text of the named variant, exactly as written to ``urdf/``."""
+    """The URDF text of the named variant, exactly as written to ``urdf/``.
+
+    Args:
+        variant: ``"true"`` or ``"planar"``.
+    """
     from lxml import etree  # yourdfpy's XML backend
 
     # yourdfpy's write_xml_string drops its keyword arguments, so pretty-print here.
@@ -167,7 +171,11 @@ def puma_urdf_string(variant: str) -> str:
 
 
 def write_puma_urdfs(out_dir: str | Path) -> list[Path]:
-    """Write both variants' URDF files into ``out_dir`` and return their paths."""
+    """Write both variants' URDF files into ``out_dir`` and return their paths.
+
+    Args:
+        out_dir: Folder to write into (created if missing).
+    """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
