@@ -24,7 +24,6 @@ import pinocchio as pin
 from puma_control import load_puma
 from puma_control.controllers import (
     ComputedTorque,
-    EndEffectorForceBound,
     HybridForceMotion,
     Measurement,
     ParallelForceMotion,
@@ -32,6 +31,7 @@ from puma_control.controllers import (
     SlidingRobust,
     TaskSpaceImpedance,
 )
+from puma_control.model.disturbance_bound import EndEffectorForceBound
 from puma_control.report.setups import report_joint_trajectory
 from puma_control.simulation import Simulator
 from puma_control.trajectories import Constant
