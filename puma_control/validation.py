@@ -2,14 +2,20 @@
 
 They turn array-like input into float64 arrays and raise :class:`InvalidInputError` with a
 message that names the argument, the expected shape and what was received. They are cheap
-(a few microseconds) because models and controllers call them on every step.
+(about a microsecond for a float64 vector) because models and controllers call them on every
+step. :func:`as_broadcast_vector` is the one place where a scalar stands for "the same value
+for every component" (gains, bounds, margins, boundary values).
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from puma_control.errors import InvalidInputError
+from puma_control.errors import InvalidInputError, PumaControlError
+
+_FLOAT64 = np.dtype(np.float64)
 
 
 def as_vector(value: object, size: int, name: str) -> np.ndarray:
@@ -23,10 +29,17 @@ def as_vector(value: object, size: int, name: str) -> np.ndarray:
     Raises:
         InvalidInputError: Wrong shape, not numeric, or containing NaN or inf.
     """
-    try:
-        array = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"{name} must be a numeric array of shape ({size},): {exc}") from None
+    if type(value) is np.ndarray and value.dtype is _FLOAT64 and value.shape == (size,):
+        # The common case in loops: ``v . v`` is finite exactly when every entry is (barring
+        # an overflow of entries above 1e154, which the full check below then examines).
+        if math.isfinite(value.dot(value)):
+            return value
+        array = value
+    else:
+        try:
+            array = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise InvalidInputError(f"{name} must be a numeric array of shape ({size},): {exc}") from None
     if array.shape != (size,):
         raise InvalidInputError(
             f"{name} must have shape ({size},), got shape {array.shape}; pass one value per degree of freedom"
@@ -37,8 +50,62 @@ def as_vector(value: object, size: int, name: str) -> np.ndarray:
     return array
 
 
+def as_broadcast_vector(
+    value: object,
+    size: int,
+    name: str,
+    *,
+    minimum: float | None = None,
+    strict: bool = False,
+    other_forms: tuple[str, ...] = (),
+    error: type[PumaControlError] = InvalidInputError,
+) -> np.ndarray:
+    """Return ``value`` as a new finite float64 vector of shape ``(size,)``, a scalar standing
+    for the same value in every component.
+
+    Args:
+        value: A number or an array-like of shape ``(size,)``.
+        size: Number of components.
+        name: Argument name used in the error message.
+        minimum: Smallest allowed entry (None: any sign).
+        strict: Entries must be strictly above ``minimum``.
+        other_forms: Further forms the caller accepts (for the message only), such as
+            ``"a 3x3 matrix"``.
+        error: Error class to raise (:class:`InvalidInputError` or a subclass).
+
+    Raises:
+        error: Not numeric, a shape other than a scalar or ``(size,)``, NaN or inf, or an
+            entry below (or at, with ``strict``) ``minimum``.
+    """
+    try:
+        array = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise error(f"{name} must be numeric: {exc}") from None
+    if array.ndim == 0:
+        array = np.full(size, float(array))
+    if array.shape != (size,):
+        forms = ("a scalar", f"a vector of {size}", *other_forms)
+        accepted = ", ".join(forms[:-1]) + " or " + forms[-1]
+        raise error(f"{name} must be {accepted}, got shape {array.shape}")
+    if not np.isfinite(array).all():
+        raise error(f"{name} contains NaN or inf: {array}")
+    if minimum is not None and ((array <= minimum).any() if strict else (array < minimum).any()):
+        bound = f"> {minimum:g}" if strict else f">= {minimum:g}"
+        raise error(f"{name} must be {bound}, got {array}")
+    return array
+
+
 def as_matrix(value: object, shape: tuple[int, int], name: str) -> np.ndarray:
-    """Return ``value`` as a finite float64 matrix of the given shape."""
+    """Return ``value`` as a finite float64 matrix of the given shape.
+
+    Args:
+        value: Array-like input.
+        shape: Required shape ``(rows, columns)``.
+        name: Argument name used in the error message.
+
+    Raises:
+        InvalidInputError: Wrong shape, not numeric, or containing NaN or inf.
+    """
     try:
         array = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -51,7 +118,15 @@ def as_matrix(value: object, shape: tuple[int, int], name: str) -> np.ndarray:
 
 
 def as_finite_scalar(value: object, name: str) -> float:
-    """Return ``value`` as a finite float (any sign)."""
+    """Return ``value`` as a finite float (any sign).
+
+    Args:
+        value: A number.
+        name: Argument name used in the error message.
+
+    Raises:
+        InvalidInputError: Not a number, NaN or inf.
+    """
     try:
         number = float(value)  # type: ignore[arg-type]
     except (TypeError, ValueError):
@@ -62,7 +137,16 @@ def as_finite_scalar(value: object, name: str) -> float:
 
 
 def as_positive_scalar(value: object, name: str, *, allow_zero: bool = False) -> float:
-    """Return ``value`` as a finite float that is > 0 (or >= 0 with ``allow_zero``)."""
+    """Return ``value`` as a finite float that is > 0 (or >= 0 with ``allow_zero``).
+
+    Args:
+        value: A number.
+        name: Argument name used in the error message.
+        allow_zero: Accept 0.
+
+    Raises:
+        InvalidInputError: Not a number, not finite, negative, or zero without ``allow_zero``.
+    """
     try:
         number = float(value)  # type: ignore[arg-type]
     except (TypeError, ValueError):

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from golden_runs import GOLDEN_FILE, flatten, golden_runs
+
 from puma_control import load_puma
 from puma_control.controllers import ComputedTorque
 from puma_control.report.setups import report_joint_trajectory

@@ -8,6 +8,9 @@ import pytest
 from conftest import PUMA_CASES, random_state
 
 from puma_control import RobotModel, load_example_robot, load_puma
+from puma_control.errors import InvalidInputError
+from puma_control.model.pinocchio_model import PinocchioModel
+from puma_control.model.protocol import frame_pose_and_jacobian, without_input_checks
 
 N_STATES = 8
 # Identities that hold exactly up to round-off of O(1) quantities (H ~ 1-10 kg m^2).
@@ -188,18 +191,54 @@ def test_energy_balance_of_free_motion(model):
     assert abs(energy(state) - e0) < 1e-6
 
 
-def test_unchecked_twin_gives_the_same_numbers(model):
-    fast = model.unchecked()
-    assert fast.unchecked() is fast and not fast.check_inputs and model.check_inputs
+def test_twin_without_input_checks_gives_the_same_numbers_and_its_own_data(model):
+    fast = model.without_input_checks()
+    assert fast.without_input_checks() is fast and not fast.check_inputs and model.check_inputs
+    assert fast.pinocchio_model is model.pinocchio_model
     for q, v, a in _states(model)[:3]:
         np.testing.assert_array_equal(fast.inverse_dynamics(q, v, a), model.inverse_dynamics(q, v, a))
         np.testing.assert_array_equal(fast.frame_jacobian(q), model.frame_jacobian(q))
+    q, v, _ = _states(model)[0]
+    pose = model.frame_pose(q)
+    fast.frame_pose(q + 0.3)  # its own Data: the checked model's results stay put
+    np.testing.assert_array_equal(model.frame_pose(q), pose)
+
+
+def test_input_checks_are_a_constructor_option(model):
+    with pytest.raises(InvalidInputError, match="q must have shape"):
+        model.gravity(np.zeros(model.nq + 1))
+    with pytest.raises(InvalidInputError, match="NaN"):
+        model.inverse_dynamics(np.zeros(model.nq), np.full(model.nv, np.nan), np.zeros(model.nv))
+    trusting = PinocchioModel(model.pinocchio_model, check_inputs=False)
+    q, v, a = _states(model)[0]
+    np.testing.assert_array_equal(trusting.inverse_dynamics(q, v, a), model.inverse_dynamics(q, v, a))
+    assert np.isnan(trusting.gravity(np.full(model.nq, np.nan))).all()  # no check: NaN in, NaN out
 
 
 def test_pose_and_jacobian_in_one_pass_match_the_separate_calls(model):
-    from puma_control.model.pinocchio_model import frame_pose_and_jacobian
-
     for q, _, _ in _states(model)[:3]:
         pose, jacobian = frame_pose_and_jacobian(model, q)
         np.testing.assert_array_equal(pose, model.frame_pose(q))
         np.testing.assert_array_equal(jacobian, model.frame_jacobian(q))
+
+
+class _SeparateCallsOnly:
+    """A backend with only the protocol's required methods (here: two of them)."""
+
+    def __init__(self, model):
+        self._model = model
+
+    def frame_pose(self, q, frame=None):
+        return self._model.frame_pose(q, frame)
+
+    def frame_jacobian(self, q, frame=None):
+        return self._model.frame_jacobian(q, frame)
+
+
+def test_optional_methods_fall_back_to_the_required_ones(model):
+    plain = _SeparateCallsOnly(model)
+    assert without_input_checks(plain) is plain
+    q = _states(model)[0][0]
+    pose, jacobian = frame_pose_and_jacobian(plain, q)
+    np.testing.assert_array_equal(pose, model.frame_pose(q))
+    np.testing.assert_array_equal(jacobian, model.frame_jacobian(q))

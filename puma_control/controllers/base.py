@@ -32,6 +32,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from puma_control.errors import GainError, InvalidInputError
+from puma_control.validation import as_broadcast_vector
 
 
 @dataclass(frozen=True)
@@ -82,17 +83,18 @@ def gain_matrix(
     Raises:
         GainError: Wrong shape, not finite, not symmetric, or not (semi-)definite.
     """
-    array = np.asarray(value, dtype=np.float64)
-    if array.ndim == 0:
-        array = np.full(size, float(array))
-    if array.shape == (size,):
-        array = np.diag(array)
-    if array.shape != (size, size):
-        raise GainError(
-            f"{name} must be a scalar, a vector of {size} or a {size}x{size} matrix, got shape {np.shape(value)}"
+    if np.asarray(value, dtype=object).ndim == 2:
+        array = np.asarray(value, dtype=np.float64)
+        if array.shape != (size, size):
+            raise GainError(
+                f"{name} must be a scalar, a vector of {size} or a {size}x{size} matrix, got shape {array.shape}"
+            )
+        if not np.isfinite(array).all():
+            raise GainError(f"{name} contains NaN or inf")
+    else:
+        array = np.diag(
+            as_broadcast_vector(value, size, name, other_forms=(f"a {size}x{size} matrix",), error=GainError)
         )
-    if not np.isfinite(array).all():
-        raise GainError(f"{name} contains NaN or inf")
     if positive_definite:
         if not np.allclose(array, array.T, rtol=1e-12, atol=1e-12):
             raise GainError(f"{name} must be symmetric, got\n{array}")
@@ -127,7 +129,15 @@ def elapsed(previous: float | None, t: float) -> float:
 
 def joint_reference(reference, model):  # -> Trajectory
     """Check that ``reference`` is a joint-space trajectory for ``model`` (one component per
-    joint, with ``evaluate(t)``) and return it."""
+    joint, with ``evaluate(t)``) and return it.
+
+    Args:
+        reference: The candidate trajectory, positions in [rad] (or [m]).
+        model: The controller's :class:`~puma_control.model.protocol.RobotModel`.
+
+    Raises:
+        InvalidInputError: No ``evaluate(t)``, or ``dim`` other than the model's ``nq``.
+    """
     if not callable(getattr(reference, "evaluate", None)):
         raise InvalidInputError(
             f"the reference must be a trajectory with evaluate(t) (see puma_control.trajectories), got {type(reference).__name__}"

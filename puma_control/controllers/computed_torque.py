@@ -12,13 +12,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from puma_control.controllers.base import Measurement, gain_matrix, joint_reference
-from puma_control.model.pinocchio_model import unchecked
+from puma_control.controllers.base import Measurement, gain_matrix
+from puma_control.controllers.joint_space_base import JointSpaceController
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory
 
 
-class ComputedTorque:
+class ComputedTorque(JointSpaceController):
     """Joint-space computed-torque controller.
 
     Args:
@@ -26,37 +26,41 @@ class ComputedTorque:
         reference: Joint trajectory ``q_d(t)`` with velocity and acceleration, in [rad].
         kp: Position gain Kp, in [1/s^2]: scalar, vector (nv,) or SPD matrix (nv, nv).
         kd: Velocity gain Kd, in [1/s]: same forms.
+
+    Raises:
+        GainError: A gain of the wrong shape, not symmetric or not positive definite.
+        InvalidInputError: A reference that is not a trajectory of ``model.nq`` components.
+
+    Telemetry (each control step): ``q_desired`` and ``q_error`` (``q - q_d``), in [rad].
     """
 
     def __init__(self, model: RobotModel, reference: Trajectory, kp: object = 100.0, kd: object = 20.0) -> None:
-        self.model = model
-        self._model = unchecked(model)  # measurements come checked; skip per-call checks
-        self.reference = joint_reference(reference, model)
+        super().__init__(model, reference)
         self.kp = gain_matrix(kp, model.nv, "kp")
         self.kd = gain_matrix(kd, model.nv, "kd")
-        self._error = np.zeros(model.nv)
-        self._desired = np.zeros(model.nq)
 
     def reset(self, t0: float, measurement: Measurement) -> None:
+        """Nothing to initialise (the law has no state); computes the first output.
+
+        Args:
+            t0: Start time, in [s].
+            measurement: The state at ``t0``.
+        """
+        super().reset(t0, measurement)
         self.update(t0, measurement)
 
     def update(self, t: float, measurement: Measurement) -> np.ndarray:
-        q, v = measurement.q, measurement.v
-        desired = self.reference.evaluate(t)
-        error = q - desired.position
-        u = desired.acceleration - self.kd @ (v - desired.velocity) - self.kp @ error
-        self._error, self._desired = error, desired.position
-        # H u + C v + g in one RNEA call.
-        return self._model.inverse_dynamics(q, v, u)
+        """Joint torques ``H u + C v + g``, in [N m], shape (nv,).
 
-    def telemetry(self) -> dict[str, np.ndarray]:
-        """Desired joint positions ``q_desired`` and the error ``q - q_d`` (``q_error``), [rad]."""
-        return {"q_desired": self._desired, "q_error": self._error}
+        Args:
+            t: Time, in [s].
+            measurement: Measured state at ``t``.
+        """
+        q, v, desired, error = self._track(t, measurement)
+        u = desired.acceleration - self.kd @ (v - desired.velocity) - self.kp @ error
+        # H u + C v + g in one RNEA call.
+        return self._dynamics.inverse_dynamics(q, v, u)
 
     def describe(self) -> dict[str, object]:
-        return {
-            "controller": "ComputedTorque",
-            "model": self.model.name,
-            "kp": self.kp.tolist(),
-            "kd": self.kd.tolist(),
-        }
+        """The gains and the model name, as plain values."""
+        return self._describe("ComputedTorque", kp=self.kp.tolist(), kd=self.kd.tolist())

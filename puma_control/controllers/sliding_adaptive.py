@@ -61,11 +61,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from puma_control.controllers.base import Measurement, elapsed, gain_matrix, joint_reference
+from puma_control.controllers.base import Measurement, gain_matrix
+from puma_control.controllers.joint_space_base import JointSpaceController
 from puma_control.errors import InvalidInputError
 from puma_control.model.base_parameters import BaseParameters
 from puma_control.model.base_parameters import base_parameters as find_base_parameters
-from puma_control.model.pinocchio_model import unchecked
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory
 from puma_control.validation import as_vector
@@ -129,7 +129,7 @@ def slotine_li_regressor(
     return _combine(model.regressor, q, v, v_r, a_r, method, np.zeros(nv))
 
 
-class SlidingAdaptive:
+class SlidingAdaptive(JointSpaceController):
     """Slotine–Li sliding adaptive joint-space controller.
 
     Args:
@@ -170,9 +170,8 @@ class SlidingAdaptive:
     ) -> None:
         if regressor not in REGRESSOR_METHODS:
             raise InvalidInputError(f"regressor must be one of {REGRESSOR_METHODS}, got {regressor!r}")
+        super().__init__(model, reference)
         nv = model.nv
-        self.model = model
-        self.reference = joint_reference(reference, model)
         self.regressor_method = regressor
         self.k = gain_matrix(k, nv, "k")
         self.lam = gain_matrix(lam, nv, "lam")
@@ -200,14 +199,11 @@ class SlidingAdaptive:
         self.initial_estimate = (
             default.copy() if initial_estimate is None else as_vector(initial_estimate, size, "initial_estimate")
         )
-        self._call = unchecked(model).regressor  # the update checks q and v once
+        self._call = self._dynamics.regressor
         self._columns = None if self.base is None else self.base.independent
         self._zeros = np.zeros(nv)
         self._estimate = self.initial_estimate.copy()
-        self._t_prev: float | None = None
-        self._error = np.zeros(nv)
         self._s = np.zeros(nv)
-        self._desired = np.zeros(model.nq)
         self._gradient = np.empty(size)
 
     # ------------------------------------------------------------------------------ state
@@ -242,16 +238,18 @@ class SlidingAdaptive:
     # ------------------------------------------------------------------------------ control
 
     def reset(self, t0: float, measurement: Measurement) -> None:
-        """Restart at ``t0`` [s] from the initial estimate."""
+        """Restart at ``t0`` from the initial estimate.
+
+        Args:
+            t0: Start time, in [s].
+            measurement: The state at ``t0``.
+        """
         self._estimate = self.initial_estimate.copy()
-        self._t_prev = float(t0)
+        super().reset(t0, measurement)
         self._sliding(t0, measurement)
 
     def _sliding(self, t: float, measurement: Measurement):
-        q = as_vector(measurement.q, self.model.nq, "measurement.q")
-        v = as_vector(measurement.v, self.model.nv, "measurement.v")
-        desired = self.reference.evaluate(t)
-        error = q - desired.position
+        q, v, desired, error = self._track(t, measurement)
         error_rate = v - desired.velocity
         if self._lam_diagonal is not None:
             v_r = desired.velocity - self._lam_diagonal * error
@@ -259,15 +257,20 @@ class SlidingAdaptive:
         else:
             v_r = desired.velocity - self.lam @ error
             a_r = desired.acceleration - self.lam @ error_rate
-        self._error, self._desired = error, desired.position
         self._s = v - v_r
         return q, v, v_r, a_r
 
     def update(self, t: float, measurement: Measurement) -> np.ndarray:
-        """Advance the estimate over ``[t_prev, t]`` and return ``tau = Y_SL â - K s`` [N m]."""
-        if self._t_prev is None:
-            self.reset(t, measurement)
-        dt = elapsed(self._t_prev, t)
+        """Advance the estimate over ``[t_prev, t]`` and return ``tau = Y_SL â - K s``.
+
+        Args:
+            t: Time, in [s].
+            measurement: Measured state at ``t``.
+
+        Returns:
+            Joint torques, in [N m], shape (nv,).
+        """
+        dt = self._advance(t, measurement)
         q, v, v_r, a_r = self._sliding(t, measurement)
         y_sl = _combine(self._call, q, v, v_r, a_r, self.regressor_method, self._zeros)
         if self._columns is not None:
@@ -281,33 +284,26 @@ class SlidingAdaptive:
                 self._estimate -= self._gradient
             else:
                 self._estimate -= dt * (self.adaptation_gain @ self._gradient)
-        self._t_prev = float(t)
         feedback = self._k_diagonal * s if self._k_diagonal is not None else self.k @ s
         return y_sl @ self._estimate - feedback
 
-    def telemetry(self) -> dict[str, np.ndarray]:
-        """``q_desired``, ``q_error`` [rad], ``s`` [rad/s] and ``parameter_estimate`` (â)."""
-        return {
-            "q_desired": self._desired,
-            "q_error": self._error,
-            "s": self._s,
-            "parameter_estimate": self._estimate.copy(),
-        }
+    def _extra_telemetry(self) -> dict[str, np.ndarray]:
+        return {"s": self._s, "parameter_estimate": self._estimate.copy()}
 
     def describe(self) -> dict[str, object]:
-        return {
-            "controller": "SlidingAdaptive",
-            "model": self.model.name,
-            "k": self.k.tolist(),
-            "lam": self.lam.tolist(),
-            "adaptation_gain": np.diag(self.adaptation_gain).tolist()
+        """The gains, the adapted parameter set and the initial estimate, as plain values."""
+        return self._describe(
+            "SlidingAdaptive",
+            k=self.k.tolist(),
+            lam=self.lam.tolist(),
+            adaptation_gain=np.diag(self.adaptation_gain).tolist()
             if self._gain_diagonal is not None
             else self.adaptation_gain.tolist(),
-            "parameters": "base" if self.base is not None else "standard",
-            "parameter_count": self.parameter_count,
-            "regressor": self.regressor_method,
-            "initial_estimate": self.initial_estimate.tolist(),
-        }
+            parameters="base" if self.base is not None else "standard",
+            parameter_count=self.parameter_count,
+            regressor=self.regressor_method,
+            initial_estimate=self.initial_estimate.tolist(),
+        )
 
     # ------------------------------------------------------------------------------ analysis
 

@@ -37,9 +37,7 @@ value ``φ_0 = (F(q_0) + η) / λ`` at the initial state unless ``phi0`` is give
 pass; ``"matrices"`` forms ``H(q) u + (C v + g)`` from the mass matrix and the nonlinear
 effects (the textbook form, term by term), and hands H to an :class:`EndEffectorForceBound`
 on the same model, which then solves with it instead of computing ``H⁻¹`` itself. For a
-:class:`PinocchioModel` both use its unchecked twin (the update checks q and v once). Either way the update costs about 20 µs with a constant F and
-35 µs with the state-varying one (3-DOF PUMA, one core of this machine), of which the bound
-is about 10 µs.
+model that offers ``without_input_checks`` both use that twin (the update checks q and v once).
 """
 
 from __future__ import annotations
@@ -48,13 +46,13 @@ from collections.abc import Callable
 
 import numpy as np
 
-from puma_control.controllers.base import Measurement, elapsed, gain_matrix, joint_reference
+from puma_control.controllers.base import Measurement, gain_matrix
+from puma_control.controllers.joint_space_base import JointSpaceController
 from puma_control.errors import GainError, InvalidInputError
 from puma_control.model.disturbance_bound import EndEffectorForceBound
-from puma_control.model.pinocchio_model import unchecked
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory
-from puma_control.validation import as_vector
+from puma_control.validation import as_broadcast_vector, as_vector
 
 SWITCHING = ("sat", "sign")
 """Switching functions: the boundary-layer saturation or the discontinuous sign."""
@@ -66,7 +64,7 @@ DYNAMICS = ("rnea", "matrices")
 BoundLike = np.ndarray | float | Callable[[np.ndarray], np.ndarray]
 
 
-class SlidingRobust:
+class SlidingRobust(JointSpaceController):
     """Sliding robust joint-space controller with a per-joint, time-varying boundary layer.
 
     Args:
@@ -112,46 +110,31 @@ class SlidingRobust:
         ):
             if value not in allowed:
                 raise InvalidInputError(f"{name} must be one of {allowed}, got {value!r}")
+        super().__init__(model, reference)
         nv = model.nv
-        self.model = model
-        self.reference = joint_reference(reference, model)
         lam_matrix = gain_matrix(lam, nv, "lam")
         if np.count_nonzero(lam_matrix - np.diag(np.diag(lam_matrix))):
             raise GainError(f"lam must be diagonal (one boundary layer per joint), got\n{lam_matrix}")
         self.lam = np.diag(lam_matrix).copy()
-        self.eta = self._positive_vector(eta, "eta")
+        self.eta = as_broadcast_vector(eta, nv, "eta", minimum=0.0, strict=True, error=GainError)
         self.switching = switching
         self.bound_at = bound_at
         self.dynamics = dynamics
         if callable(bound):
-            self.bound: Callable[[np.ndarray], np.ndarray] | None = bound
+            self.bound: Callable[..., np.ndarray] | None = bound
             self.constant_bound: np.ndarray | None = None
         else:
-            values = np.asarray(bound, dtype=np.float64)
-            values = np.full(nv, float(values)) if values.ndim == 0 else values
-            values = as_vector(values, nv, "bound")
-            if (values < 0).any():
-                raise GainError(f"the bound F must be >= 0, got {values}")
             self.bound = None
-            self.constant_bound = values
-        self.phi0 = None if phi0 is None else self._positive_vector(phi0, "phi0")
-        self._dynamics = unchecked(model)  # the update checks q and v once
+            self.constant_bound = as_broadcast_vector(bound, nv, "the bound F", minimum=0.0, error=GainError)
+        self._constant_values = np.zeros(nv) if self.constant_bound is None else self.constant_bound
+        self.phi0 = (
+            None if phi0 is None else as_broadcast_vector(phi0, nv, "phi0", minimum=0.0, strict=True, error=GainError)
+        )
         self._share_mass = dynamics == "matrices" and isinstance(bound, EndEffectorForceBound) and bound.model is model
         self._decay_dt = -1.0
         self._decay = np.ones(nv)
-        self._t_prev: float | None = None
         self._phi = np.ones(nv)
-        self._zero = np.zeros(nv)
-        self._error = self._s = self._k = self._bound_now = self._zero
-        self._desired = np.zeros(model.nq)
-
-    def _positive_vector(self, value: object, name: str) -> np.ndarray:
-        array = np.asarray(value, dtype=np.float64)
-        array = np.full(self.model.nv, float(array)) if array.ndim == 0 else array
-        array = as_vector(array, self.model.nv, name)
-        if (array <= 0).any():
-            raise GainError(f"{name} must be > 0, got {array}")
-        return array
+        self._s = self._k = self._bound_now = np.zeros(nv)
 
     @property
     def state_varying(self) -> bool:
@@ -160,7 +143,7 @@ class SlidingRobust:
 
     def _evaluate_bound(self, q: np.ndarray, mass: np.ndarray | None) -> np.ndarray:
         if self.bound is None:
-            return self.constant_bound
+            return self._constant_values
         values = self.bound(q, mass) if mass is not None else self.bound(q)
         values = np.asarray(values, dtype=np.float64)
         if values.shape != (self.model.nv,) or not np.isfinite(values).all() or (values < 0).any():
@@ -170,25 +153,29 @@ class SlidingRobust:
         return values
 
     def reset(self, t0: float, measurement: Measurement) -> None:
-        """Restart at ``t0`` [s]; φ starts at ``phi0`` or at ``(F(q0) + η) / λ``."""
+        """Restart at ``t0``; φ starts at ``phi0`` or at ``(F(q0) + η) / λ``.
+
+        Args:
+            t0: Start time, in [s].
+            measurement: The state at ``t0``.
+        """
         q = as_vector(measurement.q, self.model.nq, "measurement.q")
         desired = self.reference.evaluate(t0)
         at = desired.position if self.bound_at == "desired" else q
         self._phi = (
             self.phi0.copy() if self.phi0 is not None else (self._evaluate_bound(at, None) + self.eta) / self.lam
         )
-        self._t_prev = float(t0)
+        super().reset(t0, measurement)
 
     def update(self, t: float, measurement: Measurement) -> np.ndarray:
-        """Advance φ over ``[t_prev, t]`` and return the torque in [N m], shape (nv,)."""
-        if self._t_prev is None:
-            self.reset(t, measurement)
-        dt = elapsed(self._t_prev, t)
-        model = self.model
-        q = as_vector(measurement.q, model.nq, "measurement.q")
-        v = as_vector(measurement.v, model.nv, "measurement.v")
-        desired = self.reference.evaluate(t)
-        error = q - desired.position
+        """Advance φ over ``[t_prev, t]`` and return the torque in [N m], shape (nv,).
+
+        Args:
+            t: Time, in [s].
+            measurement: Measured state at ``t``.
+        """
+        dt = self._advance(t, measurement)
+        q, v, desired, error = self._track(t, measurement)
         error_rate = v - desired.velocity
         s = error_rate + self.lam * error
 
@@ -211,17 +198,13 @@ class SlidingRobust:
             gain = bound_now + self.eta
             switch = np.sign(s)
         u = desired.acceleration - self.lam * error_rate - gain * switch
-        self._error, self._desired, self._s, self._k, self._bound_now = error, desired.position, s, gain, bound_now
-        self._t_prev = float(t)
+        self._s, self._k, self._bound_now = s, gain, bound_now
         if mass is None:
             return self._dynamics.inverse_dynamics(q, v, u)
         return mass @ u + self._dynamics.nonlinear_effects(q, v)
 
-    def telemetry(self) -> dict[str, np.ndarray]:
-        """``q_desired``, ``q_error`` [rad], ``s``, ``phi`` [rad/s], ``k``, ``bound`` [rad/s²]."""
+    def _extra_telemetry(self) -> dict[str, np.ndarray]:
         return {
-            "q_desired": self._desired,
-            "q_error": self._error,
             "s": self._s,
             "phi": self._phi.copy(),
             "k": self._k,
@@ -229,19 +212,19 @@ class SlidingRobust:
         }
 
     def describe(self) -> dict[str, object]:
+        """The gains, the bound and the options, as plain values."""
         bound = (
-            self.constant_bound.tolist()
+            self._constant_values.tolist()
             if self.bound is None
             else (self.bound.describe() if hasattr(self.bound, "describe") else repr(self.bound))
         )
-        return {
-            "controller": "SlidingRobust",
-            "model": self.model.name,
-            "lam": self.lam.tolist(),
-            "eta": self.eta.tolist(),
-            "bound": bound,
-            "switching": self.switching,
-            "bound_at": self.bound_at,
-            "dynamics": self.dynamics,
-            "phi0": None if self.phi0 is None else self.phi0.tolist(),
-        }
+        return self._describe(
+            "SlidingRobust",
+            lam=self.lam.tolist(),
+            eta=self.eta.tolist(),
+            bound=bound,
+            switching=self.switching,
+            bound_at=self.bound_at,
+            dynamics=self.dynamics,
+            phi0=None if self.phi0 is None else self.phi0.tolist(),
+        )

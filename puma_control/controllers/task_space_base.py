@@ -26,8 +26,7 @@ import numpy as np
 
 from puma_control.controllers.base import Measurement
 from puma_control.errors import InvalidInputError
-from puma_control.model.pinocchio_model import unchecked
-from puma_control.model.protocol import RobotModel
+from puma_control.model.protocol import RobotModel, without_input_checks
 from puma_control.model.task_space import TaskSpaceDynamics, task_space_dynamics
 from puma_control.trajectories.profiles import ProfileLike, as_profile
 from puma_control.validation import as_positive_scalar, as_vector
@@ -124,7 +123,7 @@ class TaskState:
 
 
 class TaskSpaceBase:
-    """What the task-space controllers share: the model (with unchecked inner-loop calls),
+    """What the task-space controllers share: the model (with check-free inner-loop calls),
     the frame, the singularity handling and its telemetry.
 
     Args:
@@ -147,7 +146,7 @@ class TaskSpaceBase:
         if model.nv < TASK_DIM:
             raise InvalidInputError(f"a position task needs at least {TASK_DIM} joints, the model has {model.nv}")
         self.model = model
-        self._model = unchecked(model)  # the simulator's measurements come checked
+        self._model = without_input_checks(model)  # _task_state checks q and v once
         self.frame = model.ee_frame if frame is None else frame
         model.frame_jacobian(np.zeros(model.nq), self.frame)  # unknown frame: UnknownNameError now, not mid-run
         self.singular_threshold = as_positive_scalar(singular_threshold, "singular_threshold")
@@ -156,6 +155,8 @@ class TaskSpaceBase:
         self._sigma_min = np.nan
 
     def _task_state(self, q: np.ndarray, v: np.ndarray) -> TaskState:
+        q = as_vector(q, self.model.nq, "measurement.q")
+        v = as_vector(v, self.model.nv, "measurement.v")
         model = self._model
         dynamics = task_space_dynamics(
             model, q, v, self.frame, singular_threshold=self.singular_threshold, damping=self.singular_damping

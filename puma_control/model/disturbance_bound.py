@@ -30,9 +30,8 @@ import numpy as np
 import scipy.optimize
 
 from puma_control.errors import InvalidInputError
-from puma_control.model.pinocchio_model import unchecked
-from puma_control.model.protocol import RobotModel
-from puma_control.validation import as_vector
+from puma_control.model.protocol import RobotModel, without_input_checks
+from puma_control.validation import as_broadcast_vector, as_vector
 
 AXES = ("ee", "world")
 """Axes of the force box: the end-effector frame's (the report's) or the world's."""
@@ -57,22 +56,15 @@ class EndEffectorForceBound:
     def __init__(self, model: RobotModel, d_max: object = 200.0, *, frame: str | None = None, axes: str = "ee") -> None:
         if axes not in AXES:
             raise InvalidInputError(f"axes must be one of {AXES}, got {axes!r}")
-        values = np.asarray(d_max, dtype=np.float64)
-        if values.ndim == 0:
-            values = np.full(3, float(values))
-        if values.shape not in ((3,), (6,)):
-            raise InvalidInputError(
-                f"d_max must be a scalar, a (3,) force box or a (6,) wrench box, got shape {values.shape}"
-            )
-        if not np.isfinite(values).all() or (values < 0).any():
-            raise InvalidInputError(f"d_max must be finite and >= 0, got {values}")
+        size = 6 if np.asarray(d_max, dtype=object).shape == (6,) else 3  # a wrench box, else a force box
+        values = as_broadcast_vector(d_max, size, "d_max", minimum=0.0, other_forms=("a (6,) wrench box",))
         self.model = model
         self.d_max = values
         self.frame = model.ee_frame if frame is None else frame
         self.axes = axes
         self._rows = values.shape[0]
         model.frame_jacobian(np.zeros(model.nq), self.frame)  # unknown frame: fail now, with the known names
-        self._model = unchecked(model)  # public methods check q once
+        self._model = without_input_checks(model)  # public methods check q once
 
     def jacobian(self, q: np.ndarray) -> np.ndarray:
         """The Jacobian of the box's components, ``Rᵀ J_world`` (or ``J_world``), shape
@@ -181,7 +173,7 @@ def _joints_and_base(bound: EndEffectorForceBound, joints, q_fixed) -> tuple[tup
 
 def bound_on_grid(
     bound: EndEffectorForceBound,
-    joints: tuple[int, int] = (1, 2),
+    joints: tuple[int, ...] = (1, 2),
     points: int = 61,
     q_fixed: np.ndarray | None = None,
 ) -> BoundGrid:

@@ -3,6 +3,12 @@ Pinocchio, built from any URDF file, optionally with joints locked.
 
 Each instance owns its ``pinocchio.Data``. Every method returns a fresh array that no later
 call changes (Pinocchio 3+ returns copies; the mass matrix is symmetrised into a new array).
+
+Input checking is a constructor option, ``check_inputs`` (default on): every method then
+checks the shape and finiteness of its array arguments and raises
+:class:`~puma_control.errors.InvalidInputError` naming the argument. Inner loops that pass
+arrays they made themselves use :meth:`PinocchioModel.without_input_checks`, a twin that
+shares the ``pinocchio.Model`` and skips the checks (they cost about as much as one RNEA).
 """
 
 from __future__ import annotations
@@ -15,29 +21,11 @@ import numpy as np
 import pinocchio as pin
 
 from puma_control.errors import InvalidInputError, URDFError, unknown_name
+from puma_control.model.urdf_inertia import check_mass_matrix
+from puma_control.model.urdf_io import check_urdf_file, write_model_urdf
 from puma_control.validation import as_finite_scalar, as_matrix, as_positive_scalar, as_vector
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-
-
-def _trusted(value: np.ndarray, name: str = "") -> np.ndarray:
-    return value
-
-
-def unchecked(model):  # -> RobotModel
-    """``model.unchecked()`` where the model offers it (see :meth:`PinocchioModel.unchecked`),
-    else the model itself."""
-    make = getattr(model, "unchecked", None)
-    return make() if make is not None else model
-
-
-def frame_pose_and_jacobian(model, q: np.ndarray, frame: str | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """``(frame_pose, frame_jacobian)`` of any :class:`RobotModel`, in one kinematics pass
-    where the model offers it (:meth:`PinocchioModel.frame_pose_and_jacobian`)."""
-    both = getattr(model, "frame_pose_and_jacobian", None)
-    if both is not None:
-        return both(q, frame)
-    return model.frame_pose(q, frame), model.frame_jacobian(q, frame)
 
 
 def _inertia_from_parameters(parameters: np.ndarray) -> pin.Inertia:
@@ -59,12 +47,27 @@ class PinocchioModel:
     methods take a frame name (default :attr:`ee_frame`) and use world axes. See
     :mod:`puma_control.model.protocol` for the conventions.
 
+    Args:
+        model: The ``pinocchio.Model`` (fixed base, ``nq == nv``); the instance keeps it and
+            creates its own ``pinocchio.Data``.
+        name: Model name (default: ``model.name``).
+        ee_frame: Default frame of task-space methods (default: ``"ee"`` if present, else the
+            last frame).
+        metadata: Where the model came from, plain JSON-compatible values.
+        named_configurations: Named joint configurations, name -> q in [rad] (or [m]), (nq,).
+        check_inputs: Check every method's array arguments (shape, float64, finite) and raise
+            :class:`~puma_control.errors.InvalidInputError` for bad ones. ``False`` is for
+            callers that pass only arrays they made and checked (see
+            :meth:`without_input_checks`); bad arrays then give Pinocchio's own errors or
+            wrong numbers.
+
     Attributes:
         name: Model name.
         ee_frame: Default frame of task-space methods.
         metadata: Where the model came from (URDF path, locked joints, variant, payload,
             perturbation), as plain JSON-compatible values.
         named_configurations: Named joint configurations, name -> q of shape (nq,).
+        check_inputs: Whether the methods check their arguments (read-only).
     """
 
     def __init__(
@@ -96,18 +99,23 @@ class PinocchioModel:
             for key, value in (named_configurations or {}).items()
         }
         self._lower = np.tril_indices(model.nv, -1)
-        self.check_inputs = check_inputs
-        if not check_inputs:  # trusted callers (the simulator's inner loop) skip the checks
-            self._q = self._v = _trusted  # type: ignore[method-assign]
+        self._check_inputs = bool(check_inputs)
 
-    def unchecked(self) -> PinocchioModel:
-        """A twin that skips the shape and finiteness checks of its arguments.
+    @property
+    def check_inputs(self) -> bool:
+        """Whether the methods check their array arguments (the constructor's option)."""
+        return self._check_inputs
 
-        For inner loops whose inputs are known to be good (the simulator's integration steps,
-        a controller's update fed by the simulator): the checks cost about as much as an
-        RNEA call. It shares the ``pinocchio.Model`` and has its own ``Data``.
+    def without_input_checks(self) -> PinocchioModel:
+        """A twin with ``check_inputs=False`` (this model itself if it already has it).
+
+        It shares this model's ``pinocchio.Model``, name, frames, metadata and named
+        configurations, and has its own ``pinocchio.Data``, so calls on the two never
+        disturb each other. For inner loops whose arguments are known to be good (the
+        simulator's integration stages, a controller's update after checking its
+        measurement).
         """
-        if not self.check_inputs:
+        if not self._check_inputs:
             return self
         twin = PinocchioModel(
             self._model, name=self.name, ee_frame=self.ee_frame, metadata=self.metadata, check_inputs=False
@@ -150,9 +158,6 @@ class PinocchioModel:
             URDFError: Malformed or invalid URDF.
             UnknownNameError: A locked joint or ``ee_frame`` does not exist.
         """
-        from puma_control.model.urdf_inertia import check_mass_matrix
-        from puma_control.model.urdf_io import check_urdf_file
-
         file = Path(path)
         if validate:
             check_urdf_file(file, strict_inertia=strict_inertia)
@@ -252,11 +257,11 @@ class PinocchioModel:
         except KeyError:
             raise unknown_name("frame", name, list(self._frame_ids)) from None
 
-    def _q(self, q: object) -> np.ndarray:
-        return as_vector(q, self._model.nq, "q")
+    def _q(self, q: np.ndarray) -> np.ndarray:
+        return as_vector(q, self._model.nq, "q") if self._check_inputs else q
 
-    def _v(self, v: object, name: str = "v") -> np.ndarray:
-        return as_vector(v, self._model.nv, name)
+    def _v(self, v: np.ndarray, name: str = "v") -> np.ndarray:
+        return as_vector(v, self._model.nv, name) if self._check_inputs else v
 
     # ----------------------------------------------------------------------------- dynamics
 
@@ -425,10 +430,12 @@ class PinocchioModel:
 
     def write_urdf(self, path: str | Path) -> Path:
         """Write this model (with its current inertial parameters) as a URDF file, using
-        yourdfpy. Only for models without locked joints."""
-        from puma_control.model.urdf_io import write_model_urdf
+        yourdfpy. Only for models without locked joints.
 
-        return write_model_urdf(self, path)
+        Args:
+            path: Output file path.
+        """
+        return write_model_urdf(self._model, self.metadata, path)
 
     def __repr__(self) -> str:
         return f"PinocchioModel(name={self.name!r}, nq={self.nq}, ee_frame={self.ee_frame!r})"

@@ -10,6 +10,16 @@ end-effector, in world axes; the dynamics are ``H(q) a + C(q, v) v + g(q) = tau 
 
 Any object with these attributes and methods can stand in for :class:`PinocchioModel`, so a user
 can plug in another dynamics backend.
+
+**Optional methods.** A backend may also offer the faster forms below; the library reaches
+them only through the functions of the same name in this module, which fall back to the
+required methods when a model lacks them, so every backend works and a fast one is used fast:
+
+- ``frame_pose_and_jacobian(q, frame=None) -> (pose, jacobian)``: :meth:`RobotModel.frame_pose`
+  and :meth:`RobotModel.frame_jacobian` from one kinematics pass.
+- ``without_input_checks() -> RobotModel``: a model with the same dynamics whose methods do
+  not check their arguments, for inner loops whose inputs are already checked (the
+  simulator's integration stages, a controller's update after it checked the measurement).
 """
 
 from __future__ import annotations
@@ -146,3 +156,38 @@ class RobotModel(Protocol):
     def with_parameters(self, parameters: np.ndarray) -> RobotModel:
         """A new model with the same kinematics and the given inertial parameters."""
         ...
+
+
+def frame_pose_and_jacobian(
+    model: RobotModel, q: np.ndarray, frame: str | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(frame_pose, frame_jacobian)`` of any :class:`RobotModel`: in one kinematics pass
+    where the model offers ``frame_pose_and_jacobian``, else from the two separate calls.
+
+    Args:
+        model: The robot model.
+        q: Joint positions, in [rad] (or [m]), shape (nq,).
+        frame: Frame name (default: the model's end-effector frame).
+
+    Returns:
+        The frame -> world transform, shape (4, 4), translation in [m], and the world-axes
+        Jacobian ``[linear; angular]``, shape (6, nv).
+    """
+    fused = getattr(model, "frame_pose_and_jacobian", None)
+    if fused is not None:
+        return fused(q, frame)
+    return model.frame_pose(q, frame), model.frame_jacobian(q, frame)
+
+
+def without_input_checks(model: RobotModel) -> RobotModel:
+    """The model's ``without_input_checks()`` twin where it offers one, else the model itself
+    (whose methods then keep whatever checks they have).
+
+    Only for callers that pass arrays they made or checked themselves: float64, the model's
+    sizes, finite.
+
+    Args:
+        model: The robot model.
+    """
+    twin = getattr(model, "without_input_checks", None)
+    return twin() if twin is not None else model

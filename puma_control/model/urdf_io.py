@@ -3,15 +3,14 @@ changed inertial parameters back out as URDF (with yourdfpy)."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
 from puma_control.errors import UnsupportedOperationError
-
-if TYPE_CHECKING:
-    from puma_control.model.pinocchio_model import PinocchioModel
 
 
 def check_urdf_file(path: str | Path, *, strict_inertia: bool = True) -> Path:
@@ -47,8 +46,8 @@ def check_urdf_file(path: str | Path, *, strict_inertia: bool = True) -> Path:
     return file
 
 
-def write_model_urdf(model: PinocchioModel, path: str | Path) -> Path:
-    """Write ``model`` as URDF: its source file with every body's inertial replaced by the
+def write_model_urdf(pin_model: pin.Model, metadata: Mapping[str, Any], path: str | Path) -> Path:
+    """Write a model as URDF: its source file with every body's inertial replaced by the
     model's current inertial parameters.
 
     Pinocchio lumps links attached by fixed joints into the moving body they hang on; this
@@ -56,7 +55,9 @@ def write_model_urdf(model: PinocchioModel, path: str | Path) -> Path:
     the lumped links, which gives back the same dynamics when the file is loaded again.
 
     Args:
-        model: A model built from a URDF file without locked joints.
+        pin_model: The ``pinocchio.Model`` of a model built from a URDF file without locked
+            joints (:meth:`PinocchioModel.write_urdf` passes its own).
+        metadata: That model's metadata: ``"urdf"`` (the source file) and ``"locked_joints"``.
         path: Output file path.
 
     Raises:
@@ -64,17 +65,16 @@ def write_model_urdf(model: PinocchioModel, path: str | Path) -> Path:
     """
     import yourdfpy
 
-    source = model.metadata.get("urdf")
+    source = metadata.get("urdf")
     if not source:
         raise UnsupportedOperationError("this model was not built from a URDF file, so there is no file to rewrite")
-    if model.metadata.get("locked_joints"):
+    if metadata.get("locked_joints"):
         raise UnsupportedOperationError(
             "a model with locked joints cannot be written as URDF: write the full model "
             "(for example load_puma(wrist='free').with_payload(...)) and lock the joints when loading it"
         )
     urdf = yourdfpy.URDF.load(str(source), build_scene_graph=False, load_meshes=False)
     links = {link.name: link for link in urdf.robot.links}
-    pin_model = model.pinocchio_model
     body_links: dict[int, list[str]] = {}
     for frame in pin_model.frames:
         if str(frame.type) == "BODY" and frame.parentJoint > 0 and frame.name in links:

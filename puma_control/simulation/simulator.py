@@ -18,8 +18,7 @@ import numpy as np
 from puma_control.controllers.base import Controller, Measurement
 from puma_control.environment.base import EndEffectorState, Environment, EnvironmentElement
 from puma_control.errors import InvalidInputError, SimulationDivergedError
-from puma_control.model.pinocchio_model import frame_pose_and_jacobian, unchecked
-from puma_control.model.protocol import RobotModel
+from puma_control.model.protocol import RobotModel, frame_pose_and_jacobian, without_input_checks
 from puma_control.simulation.integrators import INTEGRATORS
 from puma_control.simulation.plant_effects import PlantEffects
 from puma_control.simulation.result import SimulationResult
@@ -63,7 +62,7 @@ class Simulator:
         if integrator not in INTEGRATORS:
             raise InvalidInputError(f"integrator must be one of {sorted(INTEGRATORS)}, got {integrator!r}")
         self.plant = plant
-        self._plant = unchecked(plant)  # the loop feeds it only arrays it made and checked
+        self._plant = without_input_checks(plant)  # the loop feeds it only arrays it made and checked
         self.controller = controller
         self.dt = as_positive_scalar(dt, "dt")
         period = self.dt if control_period is None else as_positive_scalar(control_period, "control_period")

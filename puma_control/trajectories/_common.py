@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from puma_control.errors import InvalidInputError
-from puma_control.validation import as_positive_scalar, as_vector
+from puma_control.validation import as_broadcast_vector, as_positive_scalar, as_vector
 
 
 def as_signal_vector(value: object, name: str) -> np.ndarray:
@@ -40,18 +40,7 @@ def as_sized_vector(value: object, size: int, name: str, *, allow_scalar: bool =
         allow_scalar: Broadcast a scalar to all ``size`` components.
     """
     if allow_scalar:
-        try:
-            array = np.asarray(value, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
-            raise InvalidInputError(f"{name} must be numeric: {exc}") from None
-        if array.ndim == 0:
-            array = np.full(size, float(array))
-        elif array.shape != (size,):
-            raise InvalidInputError(
-                f"{name} must be a scalar or have shape ({size},), got shape {array.shape}; "
-                f"give one value per dimension"
-            )
-        value = array
+        return as_broadcast_vector(value, size, name)
     return as_vector(value, size, name).copy()
 
 
