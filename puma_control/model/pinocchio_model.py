@@ -168,7 +168,8 @@ class PinocchioModel:
         except (ValueError, RuntimeError) as exc:
             raise URDFError(f"Pinocchio cannot build a model from {file}: {exc}") from exc
         locked = {
-            key: as_finite_scalar(value, f"locked joint {key!r} position") for key, value in (locked_joints or {}).items()
+            key: as_finite_scalar(value, f"locked joint {key!r} position")
+            for key, value in (locked_joints or {}).items()
         }
         if locked:
             known = list(model.names)[1:]
