@@ -13,7 +13,8 @@ Every class follows the :class:`Trajectory` protocol:
 
 Classes: :class:`Constant`, :class:`Quintic` (point to point, optional boundary velocities and
 accelerations), :class:`MinimumJerk` (the rest-to-rest quintic), :class:`QuinticViaPoints`
-(C2 piecewise quintic through via points), :class:`Sinusoid`, and :class:`Sum`.
+(C2 piecewise quintic through via points), :class:`Sinusoid`, :class:`FourierSeries`
+(finite Fourier series, the exciting trajectories of identification), and :class:`Sum`.
 
 Example:
     >>> import numpy as np
@@ -24,6 +25,7 @@ Example:
 """
 
 from puma_control.trajectories.constant import Constant
+from puma_control.trajectories.fourier import FourierSeries
 from puma_control.trajectories.quintic import MinimumJerk, Quintic
 from puma_control.trajectories.sinusoid import Sinusoid
 from puma_control.trajectories.sum import Sum
@@ -32,6 +34,7 @@ from puma_control.trajectories.via_points import QuinticViaPoints, via_point_der
 
 __all__ = [
     "Constant",
+    "FourierSeries",
     "MinimumJerk",
     "Quintic",
     "QuinticViaPoints",
