@@ -35,7 +35,18 @@ def test_draws_stay_within_the_spread_and_bodies_stay_physical(nominal):
     ratios, offsets = np.array(mass_ratios), np.array(com_offsets)
     assert 0.8 <= ratios.min() < 0.85 and 1.15 < ratios.max() <= 1.2
     assert 0.015 < np.abs(offsets).max() <= 0.02
-    assert nominal.body_masses[0] == 0.0 == sample_plant(nominal, 1).body_masses[0]
+
+
+def test_a_massless_body_keeps_zero_mass_and_com(nominal):
+    parameters = nominal.parameters()
+    parameters[:4] = 0.0  # body 1 without mass (as in the published PUMA table)
+    massless = nominal.with_parameters(parameters)
+    plant = sample_plant(massless, 1)
+    assert plant.body_masses[0] == 0.0 and np.array_equal(plant.body_coms[0], np.zeros(3))
+    factor = plant.metadata["plant_sample"]["inertia_factors"][0]
+    np.testing.assert_allclose(
+        plant.pinocchio_model.inertias[1].inertia, factor * massless.pinocchio_model.inertias[1].inertia, atol=1e-15
+    )
 
 
 def test_same_seed_same_plant_and_gravity_changes(nominal):
