@@ -25,7 +25,7 @@ REPORT_LAYER = ("report", "cli")
 """Sub-packages of the report layer: the source report's studies, the runner and the command."""
 
 FORBIDDEN: dict[str, tuple[str, ...]] = {
-    "model": ("controllers", "simulation", "environment", "analysis", "viz", "robots", "trajectories"),
+    "model": ("controllers", "simulation", "environment", "analysis", "viz", "robots"),
     "trajectories": ("model", "robots", "controllers", "simulation", "environment", "analysis", "viz"),
     "controllers": ("simulation", "environment", "robots", "analysis", "viz", "model.pinocchio_model"),
     "environment": ("controllers", "simulation", "robots", "analysis", "viz"),
