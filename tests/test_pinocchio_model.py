@@ -10,7 +10,7 @@ from conftest import PUMA_CASES, random_state
 from puma_control import RobotModel, load_example_robot, load_puma
 from puma_control.errors import InvalidInputError
 from puma_control.model.pinocchio_model import PinocchioModel
-from puma_control.model.protocol import frame_pose_and_jacobian, without_input_checks
+from puma_control.model.protocol import frame_dynamics_terms, frame_pose_and_jacobian, without_input_checks
 
 N_STATES = 8
 # Identities that hold exactly up to round-off of O(1) quantities (H ~ 1-10 kg m^2).
@@ -222,6 +222,18 @@ def test_pose_and_jacobian_in_one_pass_match_the_separate_calls(model):
         np.testing.assert_array_equal(jacobian, model.frame_jacobian(q))
 
 
+def test_dynamics_terms_in_one_pass_match_the_separate_calls(model):
+    for q, v, _ in _states(model)[:3]:
+        terms = model.frame_dynamics_terms(q, v)
+        np.testing.assert_allclose(terms.pose, model.frame_pose(q), atol=IDENTITY_TOL)
+        np.testing.assert_allclose(terms.jacobian, model.frame_jacobian(q), atol=IDENTITY_TOL)
+        np.testing.assert_allclose(terms.jacobian_dot_v, model.frame_jacobian_dot_v(q, v), atol=IDENTITY_TOL)
+        np.testing.assert_allclose(terms.mass_matrix, model.mass_matrix(q), atol=IDENTITY_TOL)
+        np.testing.assert_array_equal(terms.mass_matrix, terms.mass_matrix.T)
+        np.testing.assert_allclose(terms.nonlinear_effects, model.nonlinear_effects(q, v), atol=IDENTITY_TOL)
+        np.testing.assert_allclose(terms.gravity, model.gravity(q), atol=IDENTITY_TOL)
+
+
 class _SeparateCallsOnly:
     """A backend with only the protocol's required methods (here: two of them)."""
 
@@ -234,6 +246,18 @@ class _SeparateCallsOnly:
     def frame_jacobian(self, q, frame=None):
         return self._model.frame_jacobian(q, frame)
 
+    def frame_jacobian_dot_v(self, q, v, frame=None):
+        return self._model.frame_jacobian_dot_v(q, v, frame)
+
+    def mass_matrix(self, q):
+        return self._model.mass_matrix(q)
+
+    def nonlinear_effects(self, q, v):
+        return self._model.nonlinear_effects(q, v)
+
+    def gravity(self, q):
+        return self._model.gravity(q)
+
 
 def test_optional_methods_fall_back_to_the_required_ones(model):
     plain = _SeparateCallsOnly(model)
@@ -242,3 +266,7 @@ def test_optional_methods_fall_back_to_the_required_ones(model):
     pose, jacobian = frame_pose_and_jacobian(plain, q)
     np.testing.assert_array_equal(pose, model.frame_pose(q))
     np.testing.assert_array_equal(jacobian, model.frame_jacobian(q))
+    v = _states(model)[0][1]
+    separate, fused = frame_dynamics_terms(plain, q, v), model.frame_dynamics_terms(q, v)
+    for name, value in separate._asdict().items():
+        np.testing.assert_allclose(value, getattr(fused, name), atol=IDENTITY_TOL, err_msg=name)

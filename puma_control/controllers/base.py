@@ -105,6 +105,17 @@ def gain_matrix(
     return array
 
 
+def diagonal_of(matrix: np.ndarray) -> np.ndarray | None:
+    """The diagonal of a diagonal matrix, else None: a gain that is diagonal is applied as an
+    elementwise product, which gives the same numbers as the matrix product for less time.
+
+    Args:
+        matrix: Square matrix, shape (n, n).
+    """
+    diagonal = np.diag(matrix).copy()
+    return diagonal if np.array_equal(np.diag(diagonal), matrix) else None
+
+
 def elapsed(previous: float | None, t: float) -> float:
     """Time since the previous update, in [s]: the period over which a controller advances its
     internal states (the control period when the simulator calls it).

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from puma_control.controllers.base import Measurement, gain_matrix
+from puma_control.controllers.base import Measurement, diagonal_of, gain_matrix
 from puma_control.controllers.joint_space_base import JointSpaceController
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory
@@ -38,6 +38,7 @@ class ComputedTorque(JointSpaceController):
         super().__init__(model, reference)
         self.kp = gain_matrix(kp, model.nv, "kp")
         self.kd = gain_matrix(kd, model.nv, "kd")
+        self._kp_diagonal, self._kd_diagonal = diagonal_of(self.kp), diagonal_of(self.kd)
 
     def reset(self, t0: float, measurement: Measurement) -> None:
         """Nothing to initialise (the law has no state); computes the first output.
@@ -57,7 +58,11 @@ class ComputedTorque(JointSpaceController):
             measurement: Measured state at ``t``.
         """
         q, v, desired, error = self._track(t, measurement)
-        u = desired.acceleration - self.kd @ (v - desired.velocity) - self.kp @ error
+        kp, kd = self._kp_diagonal, self._kd_diagonal
+        if kp is not None and kd is not None:
+            u = desired.acceleration - kd * (v - desired.velocity) - kp * error
+        else:
+            u = desired.acceleration - self.kd @ (v - desired.velocity) - self.kp @ error
         # H u + C v + g in one RNEA call.
         return self._dynamics.inverse_dynamics(q, v, u)
 

@@ -58,6 +58,8 @@ elapsed since the previous update, with the force error of that update held (zer
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from puma_control.controllers.base import Measurement, elapsed, gain_matrix
@@ -226,7 +228,8 @@ class HybridForceMotion(TaskSpaceBase):
             self._integral = self._integral + dt * self._held_error
         self._t_last = t
 
-        normal = float(np.linalg.norm(self.omega_f @ force))
+        normal_force = self.omega_f @ force
+        normal = math.sqrt(normal_force @ normal_force)  # as numpy.linalg.norm, without its overhead
         if self._engaged:
             self._engaged = normal >= self.release_force
         elif normal >= self.engage_force:

@@ -61,7 +61,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from puma_control.controllers.base import Measurement, gain_matrix
+from puma_control.controllers.base import Measurement, diagonal_of, gain_matrix
 from puma_control.controllers.joint_space_base import JointSpaceController
 from puma_control.errors import InvalidInputError
 from puma_control.model.base_parameters import BaseParameters
@@ -90,13 +90,6 @@ def _combine(call, q, v, v_r, a_r, method: str, zeros: np.ndarray) -> np.ndarray
     out *= 0.25
     out += call(q, zeros, a_r)
     return out
-
-
-def _diagonal(matrix: np.ndarray) -> np.ndarray | None:
-    """The diagonal of a diagonal matrix (elementwise products are cheaper than matmuls),
-    else None."""
-    diagonal = np.diag(matrix).copy()
-    return diagonal if np.array_equal(np.diag(diagonal), matrix) else None
 
 
 def slotine_li_regressor(
@@ -175,7 +168,7 @@ class SlidingAdaptive(JointSpaceController):
         self.regressor_method = regressor
         self.k = gain_matrix(k, nv, "k")
         self.lam = gain_matrix(lam, nv, "lam")
-        self._k_diagonal, self._lam_diagonal = _diagonal(self.k), _diagonal(self.lam)
+        self._k_diagonal, self._lam_diagonal = diagonal_of(self.k), diagonal_of(self.lam)
         standard = np.asarray(model.parameters(), dtype=np.float64)
         if base_parameters is True:
             self.base: BaseParameters | None = find_base_parameters(model)
@@ -193,7 +186,7 @@ class SlidingAdaptive(JointSpaceController):
         self.model_parameters = standard
         size = standard.shape[0] if self.base is None else self.base.rank
         self.adaptation_gain = gain_matrix(adaptation_gain, size, "adaptation_gain")
-        self._gain_diagonal = _diagonal(self.adaptation_gain)
+        self._gain_diagonal = diagonal_of(self.adaptation_gain)
         self.adaptation_gain_inverse = np.linalg.inv(self.adaptation_gain)
         default = standard if self.base is None else self.base.from_standard(standard)
         self.initial_estimate = (

@@ -163,7 +163,7 @@ class TaskSpaceBase:
         )
         self._singular = 1.0 if dynamics.damped else 0.0
         self._sigma_min = dynamics.min_singular_value
-        return TaskState(model.frame_position(q, self.frame), dynamics)
+        return TaskState(dynamics.position, dynamics)
 
     def _singularity_telemetry(self) -> dict[str, object]:
         return {"singular": self._singular, "min_singular_value": self._sigma_min}

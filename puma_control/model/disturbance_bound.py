@@ -30,6 +30,7 @@ import numpy as np
 import scipy.optimize
 
 from puma_control.errors import InvalidInputError
+from puma_control.model.dense import solve
 from puma_control.model.protocol import RobotModel, without_input_checks
 from puma_control.validation import as_broadcast_vector, as_vector
 
@@ -90,7 +91,7 @@ class EndEffectorForceBound:
         """
         q = as_vector(q, self.model.nq, "q")
         mass = self._model.mass_matrix(q) if mass_matrix is None else mass_matrix
-        return np.linalg.solve(mass, self.jacobian(q).T)
+        return solve(mass, self.jacobian(q).T)
 
     def __call__(self, q: np.ndarray, mass_matrix: np.ndarray | None = None) -> np.ndarray:
         """F(q) in [rad/s²], shape (nv,)."""

@@ -21,6 +21,7 @@ import numpy as np
 import pinocchio as pin
 
 from puma_control.errors import InvalidInputError, URDFError, unknown_name
+from puma_control.model.protocol import FrameDynamicsTerms
 from puma_control.model.urdf_inertia import check_mass_matrix
 from puma_control.model.urdf_io import check_urdf_file, write_model_urdf
 from puma_control.validation import as_finite_scalar, as_matrix, as_positive_scalar, as_vector
@@ -332,6 +333,25 @@ class PinocchioModel:
         frame_id = self._frame_id(frame)
         jacobian = pin.computeFrameJacobian(self._model, self._data, self._q(q), frame_id, _LWA)
         return self._data.oMf[frame_id].homogeneous, jacobian  # the call updated oMf[frame_id]
+
+    def frame_dynamics_terms(self, q: np.ndarray, v: np.ndarray, frame: str | None = None) -> FrameDynamicsTerms:
+        """Pose, Jacobian, drift ``J' v``, H, ``C v + g`` and g from one ``computeAllTerms`` pass
+        (see :class:`~puma_control.model.protocol.FrameDynamicsTerms`).
+
+        Args:
+            q: Joint positions, in [rad] (or [m]), shape (nq,).
+            v: Joint velocities, in [rad/s] (or [m/s]), shape (nv,).
+            frame: Frame name (default: :attr:`ee_frame`).
+        """
+        frame_id = self._frame_id(frame)
+        model, data = self._model, self._data
+        pin.computeAllTerms(model, data, self._q(q), self._v(v))  # kinematics at zero joint acceleration
+        pose = pin.updateFramePlacement(model, data, frame_id).homogeneous
+        jacobian = pin.getFrameJacobian(model, data, frame_id, _LWA)
+        drift = pin.getFrameClassicalAcceleration(model, data, frame_id, _LWA).vector
+        mass = data.M.copy()
+        mass[self._lower] = mass.T[self._lower]
+        return FrameDynamicsTerms(pose, jacobian, drift, mass, data.nle.copy(), data.g.copy())
 
     def frame_jacobian_dot_v(self, q: np.ndarray, v: np.ndarray, frame: str | None = None) -> np.ndarray:
         frame_id = self._frame_id(frame)

@@ -17,6 +17,8 @@ required methods when a model lacks them, so every backend works and a fast one 
 
 - ``frame_pose_and_jacobian(q, frame=None) -> (pose, jacobian)``: :meth:`RobotModel.frame_pose`
   and :meth:`RobotModel.frame_jacobian` from one kinematics pass.
+- ``frame_dynamics_terms(q, v, frame=None) -> FrameDynamicsTerms``: the frame's pose,
+  Jacobian and drift ``J' v`` with H, ``C v + g`` and g, from one dynamics pass.
 - ``without_input_checks() -> RobotModel``: a model with the same dynamics whose methods do
   not check their arguments, for inner loops whose inputs are already checked (the
   simulator's integration stages, a controller's update after it checked the measurement).
@@ -24,7 +26,7 @@ required methods when a model lacks them, so every backend works and a fast one 
 
 from __future__ import annotations
 
-from typing import Protocol, runtime_checkable
+from typing import NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -191,3 +193,46 @@ def without_input_checks(model: RobotModel) -> RobotModel:
     """
     twin = getattr(model, "without_input_checks", None)
     return twin() if twin is not None else model
+
+
+class FrameDynamicsTerms(NamedTuple):
+    """Everything task-space dynamics needs at one state ``(q, v)``, for one frame."""
+
+    pose: np.ndarray
+    """Frame -> world transform, shape (4, 4), translation in [m]."""
+    jacobian: np.ndarray
+    """World-axes Jacobian ``[linear; angular]``, shape (6, nv)."""
+    jacobian_dot_v: np.ndarray
+    """Drift ``J' v``, world axes, in [m/s^2] and [rad/s^2], shape (6,)."""
+    mass_matrix: np.ndarray
+    """H(q), in [kg m^2], shape (nv, nv)."""
+    nonlinear_effects: np.ndarray
+    """``C(q, v) v + g(q)``, in [N m], shape (nv,)."""
+    gravity: np.ndarray
+    """g(q), in [N m], shape (nv,)."""
+
+
+def frame_dynamics_terms(
+    model: RobotModel, q: np.ndarray, v: np.ndarray, frame: str | None = None
+) -> FrameDynamicsTerms:
+    """:class:`FrameDynamicsTerms` of any :class:`RobotModel`: from one pass where the model
+    offers ``frame_dynamics_terms``, else from the separate required methods.
+
+    Args:
+        model: The robot model.
+        q: Joint positions, in [rad] (or [m]), shape (nq,).
+        v: Joint velocities, in [rad/s] (or [m/s]), shape (nv,).
+        frame: Frame name (default: the model's end-effector frame).
+    """
+    fused = getattr(model, "frame_dynamics_terms", None)
+    if fused is not None:
+        return fused(q, v, frame)
+    pose, jacobian = frame_pose_and_jacobian(model, q, frame)
+    return FrameDynamicsTerms(
+        pose,
+        jacobian,
+        model.frame_jacobian_dot_v(q, v, frame),
+        model.mass_matrix(q),
+        model.nonlinear_effects(q, v),
+        model.gravity(q),
+    )

@@ -28,7 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from puma_control.errors import InvalidInputError
-from puma_control.model.protocol import RobotModel
+from puma_control.model.dense import inverse, singular_values, solve
+from puma_control.model.protocol import RobotModel, frame_dynamics_terms
 
 TASKS = {"position": slice(0, 3), "pose": slice(0, 6)}
 """Task choices: the frame origin's position (3 rows of the Jacobian) or its full pose (6)."""
@@ -39,6 +40,7 @@ class TaskSpaceDynamics:
     """Task-space dynamics of a frame at one state. World axes; ``m`` task coordinates.
 
     Attributes:
+        position: Frame origin, world, in [m], shape (3,).
         jacobian: Task Jacobian J, shape (m, nv).
         jacobian_dot_v: Drift term J' v, in [m/s^2] (and [rad/s^2]), shape (m,).
         velocity: Task velocity p' = J v, in [m/s] (and [rad/s]), shape (m,).
@@ -50,6 +52,7 @@ class TaskSpaceDynamics:
         damped: True if the damped inverse was used (near a singularity).
     """
 
+    position: np.ndarray
     jacobian: np.ndarray
     jacobian_dot_v: np.ndarray
     velocity: np.ndarray
@@ -90,28 +93,29 @@ def task_space_dynamics(
     if task not in TASKS:
         raise InvalidInputError(f"task must be one of {sorted(TASKS)}, got {task!r}")
     rows = TASKS[task]
-    jacobian = model.frame_jacobian(q, frame)[rows]
-    m = jacobian.shape[0]
+    m = rows.stop - rows.start
     if m > model.nv:
         raise InvalidInputError(
             f"a {task!r} task has {m} coordinates but the model has only {model.nv} joints; use task='position'"
         )
-    jacobian_dot_v = model.frame_jacobian_dot_v(q, v, frame)[rows]
-    mass = model.mass_matrix(q)
-    gravity = model.gravity(q)
-    coriolis = model.nonlinear_effects(q, v) - gravity
+    terms = frame_dynamics_terms(model, q, v, frame)
+    jacobian = terms.jacobian[rows]
+    jacobian_dot_v = terms.jacobian_dot_v[rows]
+    gravity = terms.gravity
+    coriolis = terms.nonlinear_effects - gravity
 
-    sigma_min = float(np.linalg.svd(jacobian, compute_uv=False)[-1])
-    h_inv_jt = np.linalg.solve(mass, jacobian.T)  # H^-1 J^T
+    sigma_min = float(singular_values(jacobian)[-1])
+    h_inv_jt = solve(terms.mass_matrix, jacobian.T)  # H^-1 J^T
     mobility = jacobian @ h_inv_jt  # J H^-1 J^T
     damped = sigma_min < singular_threshold
     if damped:
         rho = damping**2 * (1.0 - (sigma_min / singular_threshold) ** 2) * np.trace(mobility) / m
         mobility = mobility + rho * np.eye(m)
-    inertia = np.linalg.inv(mobility)
+    inertia = inverse(mobility)
     inertia = 0.5 * (inertia + inertia.T)
     jbar_t = inertia @ h_inv_jt.T  # Jbar^T = Hp J H^-1
     return TaskSpaceDynamics(
+        position=terms.pose[:3, 3].copy(),
         jacobian=jacobian,
         jacobian_dot_v=jacobian_dot_v,
         velocity=jacobian @ np.asarray(v, dtype=np.float64),

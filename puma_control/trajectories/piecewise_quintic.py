@@ -16,6 +16,7 @@ signal is continuous in position, velocity and acceleration (C2) for any knot de
 
 from __future__ import annotations
 
+import math
 from bisect import bisect_right
 
 import numpy as np
@@ -134,6 +135,7 @@ class PiecewiseQuintic(TrajectoryBase):
         )
         self._table = _derivative_table(coefficients)
         self._table.flags.writeable = False
+        self._segment_tables = list(self._table)  # one (6, 3 n) block per segment, indexed once
         self._hold_start = np.zeros((3, self._dim))
         self._hold_start[0] = positions[0]
         self._hold_end = np.zeros((3, self._dim))
@@ -161,18 +163,21 @@ class PiecewiseQuintic(TrajectoryBase):
 
     def evaluate(self, t: float) -> TrajectoryPoint:
         """Reference at time ``t`` in [s]; fields of shape ``(n,)``."""
-        t = as_time(t)
+        if type(t) is not float or not math.isfinite(t):
+            t = as_time(t)
         if t < self._t_start:
             return TrajectoryPoint(*self._hold_start.copy())
         if t > self._t_end:
             return TrajectoryPoint(*self._hold_end.copy())
-        k = min(bisect_right(self._times_list, t) - 1, self._segments - 1)
+        k = bisect_right(self._times_list, t) - 1
+        if k >= self._segments:
+            k = self._segments - 1
         tau = t - self._times_list[k]
         tau2 = tau * tau
         tau4 = tau2 * tau2
-        powers = np.array((1.0, tau, tau2, tau2 * tau, tau4, tau4 * tau))
-        out = (powers @ self._table[k]).reshape(3, self._dim)
-        return TrajectoryPoint(out[0], out[1], out[2])
+        out = np.array((1.0, tau, tau2, tau2 * tau, tau4, tau4 * tau)) @ self._segment_tables[k]
+        n = self._dim
+        return TrajectoryPoint(out[:n], out[n : 2 * n], out[2 * n :])
 
     def sample(self, t: ArrayLike) -> TrajectoryPoint:
         """Reference at the times ``t`` in [s], shape ``(m,)``; fields of shape ``(m, n)``."""
