@@ -30,10 +30,7 @@ def test_point_payload_adds_its_gravity_and_inertia_through_the_flange_jacobian(
 def test_payload_on_full_arm_then_locked_equals_payload_on_locked_arm(tmp_path):
     full = load_puma("true", "free").with_payload(1.5, com=[0.0, 0.0, 0.05])
     path = full.write_urdf(tmp_path / "payload.urdf")
-    # strict_inertia=False: the PUMA table breaks the triangle inequality (issue 10 makes it physical)
-    locked_after = PinocchioModel.from_urdf(
-        path, locked_joints={"joint4": 0.0, "joint5": 0.0, "joint6": 0.0}, strict_inertia=False
-    )
+    locked_after = PinocchioModel.from_urdf(path, locked_joints={"joint4": 0.0, "joint5": 0.0, "joint6": 0.0})
     locked_before = load_puma("true").with_payload(1.5, com=[0.0, 0.0, 0.05])
     rng = np.random.default_rng(8)
     for _ in range(5):
@@ -46,7 +43,7 @@ def test_payload_on_full_arm_then_locked_equals_payload_on_locked_arm(tmp_path):
 @pytest.mark.parametrize("variant", ["true", "planar"])
 def test_write_urdf_round_trip_keeps_the_dynamics(tmp_path, variant):
     model = load_puma(variant, "free").perturbed(0.3, seed=3)
-    reloaded = PinocchioModel.from_urdf(model.write_urdf(tmp_path / "perturbed.urdf"), strict_inertia=False)
+    reloaded = PinocchioModel.from_urdf(model.write_urdf(tmp_path / "perturbed.urdf"))
     np.testing.assert_allclose(reloaded.parameters(), model.parameters(), atol=1e-12)
 
 

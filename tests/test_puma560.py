@@ -151,8 +151,7 @@ def test_committed_urdf_is_what_the_generator_writes(variant):
 @pytest.mark.parametrize("variant", ["true", "planar"])
 @pytest.mark.filterwarnings("ignore::puma_control.errors.PhysicalConsistencyWarning")
 def test_urdf_validates_with_yourdfpy(variant):
-    # strict_inertia=False: the PUMA table breaks the triangle inequality (issue 10 makes it physical)
-    assert check_urdf_file(puma_urdf_path(variant), strict_inertia=False) == puma_urdf_path(variant)
+    assert check_urdf_file(puma_urdf_path(variant)) == puma_urdf_path(variant)  # strict: physical inertias
 
 
 def test_urdf_directory_holds_both_files():
