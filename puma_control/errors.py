@@ -97,6 +97,16 @@ class PhysicalConsistencyWarning(PumaControlWarning):
     error where the user opts in (``strict_inertia=False``)."""
 
 
+class JointLimitError(SimulationDivergedError):
+    """A joint left its position limits during a simulation whose joint-limit mode is
+    ``"error"`` (see :mod:`puma_control.environment.joint_limits`).
+
+    Attributes:
+        time: Simulation time of the first step outside the limits, in [s].
+        result: The result up to that step.
+    """
+
+
 def unknown_name(kind: str, name: object, known: list[str] | tuple[str, ...]) -> UnknownNameError:
     """Build an :class:`UnknownNameError` whose message lists the known names.
 

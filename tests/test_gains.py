@@ -15,7 +15,7 @@ from puma_control.trajectories import Quintic
 
 ROUND_OFF = 1e-9  # relative, for products of a handful of matrices
 DT = 1e-3  # [s]
-Q6 = np.array([0.1, 0.7, 2.6, 0.3, 0.6, 0.2])  # [rad], a regular 6-DOF PUMA pose
+Q6 = np.array([0.1, 0.874, -2.445, 0.3, 0.6, 0.2])  # [rad], a regular 6-DOF PUMA pose inside the limits
 Q3 = np.array([0.0, 0.874, -2.445])  # [rad], regular 3-DOF pose
 
 

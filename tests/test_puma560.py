@@ -24,7 +24,7 @@ CONFIGURATIONS = {
     "qz": [0, 0, 0, 0, 0, 0],
     "qr": [0, np.pi / 2, -np.pi / 2, 0, 0, 0],
     "qs": [0, 0, -np.pi / 2, 0, 0, 0],
-    "qn": [0, np.pi / 4, np.pi, 0, np.pi / 4, 0],
+    "qn": [0, np.pi / 4, -np.pi, 0, np.pi / 4, 0],  # the toolbox's +pi is outside joint 3's limits
 }
 MASSES = [1.0, 17.4, 4.8, 0.82, 0.34, 0.09]  # link 1: the portable files' 1 kg on its axis
 FK_TOL = 1e-12  # [m]; products of a handful of exact rotations

@@ -155,11 +155,12 @@ NAMED_CONFIGURATIONS: dict[str, tuple[float, ...]] = {
     "qz": (0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
     "qr": (0.0, np.pi / 2, -np.pi / 2, 0.0, 0.0, 0.0),
     "qs": (0.0, 0.0, -np.pi / 2, 0.0, 0.0, 0.0),
-    "qn": (0.0, np.pi / 4, np.pi, 0.0, np.pi / 4, 0.0),
+    "qn": (0.0, np.pi / 4, -np.pi, 0.0, np.pi / 4, 0.0),
 }
 """Named joint configurations of the 6-DOF arm, in [rad]: zero angles ("L" pose: upper arm
 horizontal, forearm up), ready (arm straight up), stretched (along x), nominal (away from
-singularities). The 3-DOF arm uses the first three entries."""
+singularities). The 3-DOF arm uses the first three entries. The Robotics Toolbox writes qn
+with q3 = +pi, outside joint 3's limits [-225, 45] deg; -pi is the same pose, inside them."""
 
 VARIANTS = ("true", "planar")
 """Names of the two mass-property variants."""

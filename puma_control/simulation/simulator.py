@@ -17,7 +17,8 @@ import numpy as np
 
 from puma_control.controllers.base import Controller, Measurement
 from puma_control.environment.base import EndEffectorState, Environment, EnvironmentElement
-from puma_control.errors import InvalidInputError, SimulationDivergedError
+from puma_control.environment.joint_limits import JointLimits
+from puma_control.errors import InvalidInputError, JointLimitError, SimulationDivergedError
 from puma_control.model.protocol import RobotModel, frame_pose_and_jacobian, without_input_checks
 from puma_control.simulation.integrators import INTEGRATORS
 from puma_control.simulation.plant_effects import PlantEffects
@@ -39,6 +40,10 @@ class Simulator:
         environment: An :class:`Environment`, or a list of environment elements.
         effects: Plant imperfections (friction, torque limits, noise, delay); default none.
         max_joint_speed: Joint speed, in [rad/s], above which the run counts as diverged.
+        joint_limits: What leaving the plant's position limits does: ``"warn"`` (default:
+            recorded in ``metadata["joint_limits"]``), ``"error"``, ``"spring"`` (end stops),
+            a :class:`JointLimits`, or ``None`` (not checked). A start outside the limits is an
+            error unless the :class:`JointLimits` allows it.
     """
 
     def __init__(
@@ -52,6 +57,7 @@ class Simulator:
         environment: Environment | list[EnvironmentElement] | None = None,
         effects: PlantEffects | None = None,
         max_joint_speed: float = 1e3,
+        joint_limits: JointLimits | str | None = "warn",
     ) -> None:
         if plant.nq != plant.nv:
             raise InvalidInputError("the simulator needs nq == nv (a fixed-base arm with 1-DOF joints)")
@@ -74,6 +80,10 @@ class Simulator:
         self.environment = environment if isinstance(environment, Environment) else Environment(environment or ())
         self.effects = (effects or PlantEffects()).checked(plant.nv)
         self.max_joint_speed = as_positive_scalar(max_joint_speed, "max_joint_speed")
+        self.joint_limits = JointLimits(plant, joint_limits) if isinstance(joint_limits, str) else joint_limits
+        self._stops = (
+            self.joint_limits if self.joint_limits is not None and self.joint_limits.mode == "spring" else None
+        )
         self._tau = np.zeros(plant.nv)
         self._at_step_start: tuple = (None, None, None, None)  # (y, J, f_ext, env rate) at t_k
 
@@ -96,6 +106,8 @@ class Simulator:
         friction = self.effects.friction
         if friction is not None:
             tau = tau + friction.torque(v)
+        if self._stops is not None:
+            tau = tau + self._stops.torque(q, v)
         if self.environment:
             cached_y, jacobian, wrench, environment_rate = self._at_step_start
             if y is not cached_y:  # the first stage of a step reuses what the logging computed
@@ -121,6 +133,10 @@ class Simulator:
         duration = as_positive_scalar(duration, "duration")
         q0 = as_vector(q0, plant.nq, "q0")
         v0 = np.zeros(n) if v0 is None else as_vector(v0, n, "v0")
+        limits = self.joint_limits
+        if limits is not None:
+            limits.check_start(q0)
+            limits.reset()
         steps = int(round(duration / self.dt))
         step = INTEGRATORS[self.integrator]
         noise = self.effects.noise
@@ -174,6 +190,15 @@ class Simulator:
                     t + self.dt,
                     recorder,
                 )
+            if limits is not None:
+                outside = limits.check(t + self.dt, y[:n])
+                if outside is not None and limits.mode == "error":
+                    raise JointLimitError(
+                        f"a joint left its position limits at {outside}; choose joint_limits='warn' or 'spring' "
+                        "to go on, or keep the motion inside the limits",
+                        time=t + self.dt,
+                        result=recorder.result(self._metadata("left joint limits", float("nan"), t + self.dt)),
+                    )
         wall_time = time.perf_counter() - started
         return recorder.result(self._metadata("completed", wall_time))
 
@@ -210,6 +235,7 @@ class Simulator:
             "controller": describe() if describe is not None else {"controller": type(self.controller).__name__},
             "environment": [type(e).__name__ + ":" + e.name for e in self.environment.elements],
             "effects": self.effects.as_dict(),
+            "joint_limits": self.joint_limits.summary() if self.joint_limits is not None else None,
             "versions": {"puma_control": __version__, "pinocchio": pinocchio.__version__, "numpy": np.__version__},
         }
 
