@@ -10,6 +10,7 @@ Sub-commands:
     run        run studies, save their results and metrics (and figures with --plot)
     reproduce  every study of the source report, its figures and the claims table
     sweep      a target over a grid or seeded random samples of its parameters (pool or Dask)
+    replay     the 3-D animation of a saved result
 """
 
 from __future__ import annotations
@@ -18,10 +19,10 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from puma_control.cli import info, reproduce, studies, sweep, urdf
+from puma_control.cli import info, replay, reproduce, studies, sweep, urdf
 from puma_control.errors import PumaControlError
 
-COMMANDS = (info, urdf, studies, reproduce, sweep)
+COMMANDS = (info, urdf, studies, reproduce, sweep, replay)
 """The modules whose ``register`` adds a sub-command, in the order ``--help`` lists them."""
 
 

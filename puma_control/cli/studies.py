@@ -22,11 +22,13 @@ def _format_metric(value: float) -> str:
 def _cmd_run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
+    from puma_control.cli.progress import simulation_progress
     from puma_control.report.studies import get_scenario
 
     selected = [get_scenario(name) for name in args.names]  # fail early on a typo
     for entry in selected:
-        run = entry.run(quick=args.quick)
+        with simulation_progress(entry.name, quiet=args.quiet):
+            run = entry.run(quick=args.quick)
         out = Path(args.out) / entry.name
         written = run.save(out, figures=args.plot)
         if args.view:
@@ -57,6 +59,9 @@ def register(sub) -> None:
     run.add_argument("--plot", action="store_true", help="also write the scenario's figures as PNG")
     run.add_argument("--quick", action="store_true", help="shortened runs (for tests and a first look)")
     run.add_argument(
-        "--view", action="store_true", help="also write a 3-D animation of each result (Meshcat, self-contained HTML)"
+        "--view",
+        action="store_true",
+        help="also write a 3-D animation of each result (self-contained HTML; no server); see also `replay`",
     )
+    run.add_argument("--quiet", action="store_true", help="no progress bars")
     run.set_defaults(handler=_cmd_run)

@@ -18,10 +18,12 @@ import numpy as np
 from puma_control.controllers.base import Controller, Measurement
 from puma_control.environment.base import EndEffectorState, Environment, EnvironmentElement
 from puma_control.environment.joint_limits import JointLimits
+from puma_control.environment.penalty import SurfaceProperties
 from puma_control.errors import InvalidInputError, JointLimitError, SimulationDivergedError
 from puma_control.model.protocol import RobotModel, frame_pose_and_jacobian, without_input_checks
 from puma_control.simulation.integrators import INTEGRATORS
 from puma_control.simulation.plant_effects import PlantEffects
+from puma_control.simulation.progress import ProgressCallback, current_progress
 from puma_control.simulation.result import SimulationResult
 from puma_control.validation import as_positive_scalar, as_vector
 
@@ -119,8 +121,24 @@ class Simulator:
 
     # --------------------------------------------------------------------------- running
 
-    def run(self, duration: float, q0: np.ndarray, v0: np.ndarray | None = None, t0: float = 0.0) -> SimulationResult:
+    def run(
+        self,
+        duration: float,
+        q0: np.ndarray,
+        v0: np.ndarray | None = None,
+        t0: float = 0.0,
+        progress: ProgressCallback | None = None,
+    ) -> SimulationResult:
         """Simulate from ``(q0, v0)`` at ``t0`` for ``duration`` seconds.
+
+        Args:
+            duration: Simulated time, in [s].
+            q0: Initial joint positions, in [rad], shape (nq,).
+            v0: Initial joint velocities, in [rad/s], shape (nv,) (default zero).
+            t0: Initial time, in [s].
+            progress: Called as ``progress(done, duration)`` (simulated seconds) about 100
+                times along the run (default: the callback of
+                :func:`~puma_control.simulation.progress.reporting_progress`, if any).
 
         Returns:
             The recorded :class:`SimulationResult` (``duration / dt + 1`` rows).
@@ -148,6 +166,8 @@ class Simulator:
         telemetry = getattr(self.controller, "telemetry", None)
         started = time.perf_counter()
         tau_command = np.zeros(n)
+        progress = progress if progress is not None else current_progress()
+        report_every = max(1, steps // 100) if progress is not None else steps + 1
 
         for k in range(steps + 1):
             t = t0 + k * self.dt
@@ -180,6 +200,8 @@ class Simulator:
             recorder.record(
                 k, t, q, v, self._tau, tau_command, ee, wrench, -contact[:3], telemetry_now, environment_log
             )
+            if progress is not None and (k % report_every == 0 or k == steps):
+                progress(k * self.dt, duration)
             if k == steps:
                 break
             y = step(self._derivative, t, y, self.dt, n)
@@ -231,9 +253,18 @@ class Simulator:
             "dt": self.dt,
             "control_period": self.control_period,
             "integrator": self.integrator,
-            "plant": {"name": self.plant.name, **getattr(self.plant, "metadata", {})},
+            "plant": {
+                "name": self.plant.name,
+                "ee_frame": getattr(self.plant, "ee_frame", None),
+                **getattr(self.plant, "metadata", {}),
+            },
             "controller": describe() if describe is not None else {"controller": type(self.controller).__name__},
             "environment": [type(e).__name__ + ":" + e.name for e in self.environment.elements],
+            "walls": [
+                {"name": e.name, "point": e.point.tolist(), "normal": e.normal.tolist()}
+                for e in self.environment.elements
+                if isinstance(e, SurfaceProperties)
+            ],
             "effects": self.effects.as_dict(),
             "joint_limits": self.joint_limits.summary() if self.joint_limits is not None else None,
             "versions": {"puma_control": __version__, "pinocchio": pinocchio.__version__, "numpy": np.__version__},

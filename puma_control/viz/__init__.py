@@ -1,5 +1,7 @@
-"""3-D views: a Meshcat viewer for models and simulation results."""
+"""3-D views: a Meshcat viewer for models and simulation results, in a notebook, a saved page
+or a live browser tab (served on 127.0.0.1 only)."""
 
-from puma_control.viz.meshcat_viewer import MeshcatViewer, save_result_html
+from puma_control.viz.meshcat_viewer import MeshcatViewer
+from puma_control.viz.result_scene import result_view, save_result_html
 
-__all__ = ["MeshcatViewer", "save_result_html"]
+__all__ = ["MeshcatViewer", "result_view", "save_result_html"]
