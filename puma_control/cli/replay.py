@@ -19,7 +19,8 @@ def _default_page(result_file: Path) -> Path:
 
 def _cmd_replay(args: argparse.Namespace) -> int:
     from puma_control.simulation.result import SimulationResult
-    from puma_control.viz.result_scene import result_model, save_result_html, show_result
+    from puma_control.viz.result_pages import save_result_html
+    from puma_control.viz.result_scene import result_model, show_result
 
     source = Path(args.result)
     if not source.is_file():

@@ -26,8 +26,8 @@ def frame_points(
     points: np.ndarray,
     *,
     direction: np.ndarray = DEFAULT_DIRECTION,
-    fill: float = 0.8,
-    margin: float = 0.15,
+    fill: float = 0.9,
+    margin: float = 0.1,
     fov_deg: float = FIELD_OF_VIEW,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Camera target and position that frame every point.

@@ -29,7 +29,7 @@ from puma_control.model.pinocchio_model import PinocchioModel
 from puma_control.validation import as_positive_scalar, as_vector
 from puma_control.viz.camera import DEFAULT_DIRECTION, frame_points, to_camera_axes
 from puma_control.viz.mesh_paths import visual_models
-from puma_control.viz.shapes import grid_segments, tube_mesh
+from puma_control.viz.shapes import grid_segments, rotation_taking_y_to, tube_mesh
 from puma_control.viz.static_scene import SceneRecorder
 
 if TYPE_CHECKING:
@@ -46,19 +46,6 @@ def _meshcat():
     except ImportError as exc:  # pragma: no cover - meshcat is a runtime dependency
         raise MissingDependencyError("the 3-D view needs meshcat: pip install meshcat") from exc
     return meshcat, MeshcatVisualizer
-
-
-def rotation_taking_y_to(direction: np.ndarray) -> np.ndarray:
-    """A rotation matrix that maps the y axis onto the unit vector along ``direction``.
-
-    Args:
-        direction: Non-zero vector, shape (3,).
-    """
-    y_axis = np.asarray(direction, dtype=np.float64) / np.linalg.norm(direction)
-    helper = np.array([1.0, 0.0, 0.0]) if abs(y_axis[0]) < 0.9 else np.array([0.0, 0.0, 1.0])
-    x_axis = np.cross(y_axis, helper)
-    x_axis /= np.linalg.norm(x_axis)
-    return np.column_stack([x_axis, y_axis, np.cross(x_axis, y_axis)])
 
 
 class MeshcatViewer:
@@ -200,8 +187,16 @@ class MeshcatViewer:
         thickness: float = 0.01,
         color: int = 0x8888CC,
     ) -> None:
-        """Draw a square plate of side ``size`` [m] centred on ``point`` [m] in the plane with
-        unit ``normal`` (world, pointing out of the wall), its body behind the plane."""
+        """Draw a wall: a square plate in a plane, its body behind the plane.
+
+        Args:
+            name: Node name, under ``environment/``.
+            point: Centre of the plate's face, world, in [m], shape (3,).
+            normal: Normal of the plane pointing out of the wall, world, shape (3,) (any length).
+            size: Side of the plate, in [m].
+            thickness: Thickness of the plate, in [m].
+            color: RGB colour, as 0xRRGGBB.
+        """
         normal = as_vector(normal, 3, "normal")
         normal = normal / np.linalg.norm(normal)
         transform = np.eye(4)
@@ -242,9 +237,7 @@ class MeshcatViewer:
             )
         )
 
-    def frame_camera(
-        self, points: np.ndarray, *, direction: np.ndarray = DEFAULT_DIRECTION, fill: float = 0.75
-    ) -> None:
+    def frame_camera(self, points: np.ndarray, *, direction: np.ndarray = DEFAULT_DIRECTION, fill: float = 0.9) -> None:
         """Aim the camera at the centre of ``points`` from ``direction`` so that they span
         ``fill`` of the view's height.
 

@@ -12,8 +12,7 @@ tool (its tip at the tool's position) with a length proportional to it in [N].
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
-from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -21,13 +20,15 @@ from puma_control.errors import InvalidInputError, UnsupportedOperationError
 from puma_control.model.pinocchio_model import PinocchioModel
 from puma_control.simulation.result import SimulationResult
 from puma_control.validation import as_positive_scalar
-from puma_control.viz.meshcat_viewer import MeshcatViewer, rotation_taking_y_to
+from puma_control.viz.shapes import rotation_taking_y_to
 
 ACTUAL_COLOR = 0xCC2222
 REFERENCE_COLOR = 0x22AA22
 ARROW_COLOR = 0xFF8800
 MAX_ARROW_LENGTH = 0.3
 """The longest force arrow, in [m]; the scale in [m/N] is a round number below it."""
+_HEAD_LENGTH = 0.03
+"""Length of the force arrow's head, in [m]."""
 _HIDDEN = 1e-6  # scale of an arrow part with no force (three.js cannot scale to exactly zero)
 
 
@@ -104,16 +105,13 @@ def _arrow_transforms(tip: np.ndarray, force: np.ndarray, scale: float):
     return shaft, length, head, 1.0
 
 
-_HEAD_LENGTH = 0.03
-
-
-def show_result(viewer: MeshcatViewer, result: SimulationResult, *, fps: float = 30.0, speed: float = 1.0) -> None:
+def show_result(viewer: Any, result: SimulationResult, *, fps: float = 30.0, speed: float = 1.0) -> None:
     """Draw ``result`` in ``viewer``: an animation of the robot, the walls (moving ones
     move), the force arrow, the reference (green) and actual (red) end-effector paths, a
     camera framed on all of it, and a legend.
 
     Args:
-        viewer: A viewer of the result's robot.
+        viewer: A :class:`~puma_control.viz.meshcat_viewer.MeshcatViewer` of the result's robot.
         result: The simulation.
         fps: Frames per second of the animation.
         speed: Playback speed (1 = real time).
@@ -179,35 +177,3 @@ def show_result(viewer: MeshcatViewer, result: SimulationResult, *, fps: float =
     viewer.frame_camera(np.vstack(keep_in_view))
     status = "" if result.completed else f" (stopped early: {result.metadata.get('status')})"
     viewer.legend = f"t = {result.t[0]:.3g} to {result.t[-1]:.3g} s{status}; " + "; ".join(legend)
-
-
-def save_result_html(
-    result: SimulationResult, path: str | Path, *, fps: float = 30.0, package_dirs: Sequence[str | Path] = ()
-) -> Path:
-    """Write one HTML page that animates ``result`` in 3-D (no server, no network needed).
-
-    Args:
-        result: The simulation (its robot is rebuilt from its metadata).
-        path: The page to write.
-        fps: Frames per second of the animation.
-        package_dirs: Folders that contain the robot's ``package://`` mesh packages.
-    """
-    viewer = MeshcatViewer(result_model(result), package_dirs=package_dirs)
-    show_result(viewer, result, fps=fps)
-    return viewer.save_html(path)
-
-
-def result_view(
-    result: SimulationResult, *, height: int = 480, fps: float = 30.0, package_dirs: Sequence[str | Path] = ()
-):
-    """The animated 3-D scene of ``result`` for a notebook cell (no server needed).
-
-    Args:
-        result: The simulation.
-        height: Height of the view, in [px].
-        fps: Frames per second of the animation.
-        package_dirs: Folders that contain the robot's ``package://`` mesh packages.
-    """
-    viewer = MeshcatViewer(result_model(result), package_dirs=package_dirs)
-    show_result(viewer, result, fps=fps)
-    return viewer.notebook_view(height)

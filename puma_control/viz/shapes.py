@@ -1,5 +1,6 @@
-"""Meshcat geometry built here: a tube along a path and a floor grid (lines in WebGL are one
-pixel wide whatever their width, so paths are drawn as tubes)."""
+"""Geometry for the 3-D view: a tube along a path, a floor grid and the rotation that points a
+meshcat cylinder (lines in WebGL are one pixel wide whatever their width, so paths are drawn
+as tubes)."""
 
 from __future__ import annotations
 
@@ -66,3 +67,16 @@ def grid_segments(centre: np.ndarray, half_size: float, spacing: float) -> np.nd
         ends += [(tick, -half_size), (tick, half_size), (-half_size, tick), (half_size, tick)]
     xy = np.array(ends)
     return np.column_stack([xy, np.zeros(len(xy))]) + np.asarray(centre, dtype=np.float64)
+
+
+def rotation_taking_y_to(direction: np.ndarray) -> np.ndarray:
+    """A rotation matrix that maps the y axis onto the unit vector along ``direction``.
+
+    Args:
+        direction: Non-zero vector, shape (3,).
+    """
+    y_axis = np.asarray(direction, dtype=np.float64) / np.linalg.norm(direction)
+    helper = np.array([1.0, 0.0, 0.0]) if abs(y_axis[0]) < 0.9 else np.array([0.0, 0.0, 1.0])
+    x_axis = np.cross(y_axis, helper)
+    x_axis /= np.linalg.norm(x_axis)
+    return np.column_stack([x_axis, y_axis, np.cross(x_axis, y_axis)])
