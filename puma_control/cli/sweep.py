@@ -143,6 +143,10 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         figure_path = out / f"{target.name}.png"
         figure.savefig(figure_path, dpi=110)
         print(f"wrote {figure_path}")
+    if target.figures is not None and table.count("ok"):
+        for stem, own in target.figures(table).items():
+            own.savefig(out / f"{stem}.png", dpi=110)
+            print(f"wrote {out / f'{stem}.png'}")
     return 0
 
 

@@ -11,7 +11,10 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from matplotlib.figure import Figure
+
 from puma_control.errors import InvalidInputError, unknown_name
+from puma_control.sweeps.table import SweepTable
 
 
 @dataclass(frozen=True)
@@ -24,6 +27,8 @@ class SweepTarget:
         evaluation: Module-level ``evaluation(values, seed) -> {metric: value}``.
         defaults: Parameter name -> default value (its type is the parameter's type).
         default_metric: The metric a figure shows unless told otherwise.
+        figures: ``figures(table) -> {file stem: Figure}``: the target's own figures of a
+            finished table (beside the generic one), or None.
     """
 
     name: str
@@ -31,6 +36,7 @@ class SweepTarget:
     evaluation: Callable[[dict[str, Any], int], Mapping[str, float]]
     defaults: Mapping[str, Any]
     default_metric: str
+    figures: Callable[[SweepTable], dict[str, Figure]] | None = None
 
     def convert(self, name: str, text: str) -> Any:
         """A command-line value of parameter ``name`` in the parameter's type.
@@ -53,7 +59,7 @@ class SweepTarget:
 
 
 def _targets() -> dict[str, SweepTarget]:
-    from puma_control.report.studies import tracking_sweep
+    from puma_control.report.studies import adaptive_rate_map, hybrid_kdf_map, impedance_map, tracking_sweep
 
     found = [
         SweepTarget(
@@ -62,6 +68,30 @@ def _targets() -> dict[str, SweepTarget]:
             tracking_sweep.computed_torque_point,
             tracking_sweep.DEFAULTS,
             "rms_error_joints_rad",
+        ),
+        SweepTarget(
+            "hybrid-kdf-boundary",
+            "hybrid control: the K_df stability boundary at a control period, simulated (bisection) and linear model",
+            hybrid_kdf_map.kdf_boundary_point,
+            hybrid_kdf_map.DEFAULTS,
+            "kdf_boundary_Ns_per_m",
+            hybrid_kdf_map.map_figures,
+        ),
+        SweepTarget(
+            "adaptive-rate",
+            "sliding adaptive control at an adaptation gain P and control period: tracking, predicted omega T",
+            adaptive_rate_map.adaptive_point,
+            adaptive_rate_map.DEFAULTS,
+            "rms_error_joints_rad",
+            adaptive_rate_map.map_figures,
+        ),
+        SweepTarget(
+            "impedance-workspace",
+            "task-space impedance at a flange position (x, z): Hp_xx, predicted and simulated 20 N step overshoot",
+            impedance_map.impedance_point,
+            impedance_map.DEFAULTS,
+            "overshoot_simulated_percent",
+            impedance_map.map_figures,
         ),
     ]
     return {target.name: target for target in found}
