@@ -127,3 +127,15 @@ def test_stacked_regressor_matches_inverse_dynamics(plant, base):
     stacked = stacked_base_regressor(plant, base, q, v, a)
     torques = np.concatenate([plant.inverse_dynamics(*x) for x in zip(q, v, a, strict=True)])
     np.testing.assert_allclose(stacked @ base.from_standard(plant.parameters()), torques, atol=1e-10)
+
+
+def test_identification_study_computation_quick():
+    from puma_control.report.studies.identification_run import identification_figures, identification_run
+
+    outcome = identification_run(quick=True)
+    assert outcome.errors["noise_free_ols"] < NOISE_FREE_TOLERANCE
+    assert outcome.errors["noise_free_wls"] < NOISE_FREE_TOLERANCE
+    assert outcome.errors["noisy_wls_all"] < outcome.errors["noisy_wls_quarter"]
+    # The report's path was not designed to excite the dynamics: far worse conditioned.
+    assert outcome.excitation.condition_number < 0.1 * outcome.condition_number_report_path
+    assert set(identification_figures(outcome)) == {"identification_exciting_trajectory", "identification_estimate"}

@@ -52,6 +52,9 @@ def test_random_design_is_seeded_and_within_ranges():
     k = np.array([p.values["k"] for p in first])
     assert (k >= 1.0).all() and (k <= 1000.0).all() and k.min() < 10.0 < 100.0 < k.max()
     assert {p.values["c"] for p in first} == {"a", "b"}
+    # A larger design extends a smaller one: the first points are the same.
+    longer = RandomDesign(design._distributions, samples=80, seed=11).points()
+    assert [(p.id, p.values) for p in longer[:50]] == [(p.id, p.values) for p in first]
 
 
 @pytest.mark.parametrize(
@@ -145,11 +148,21 @@ def test_resume_recomputes_nothing_finished(tmp_path):
     assert third.calls == []
 
 
-def test_a_checkpoint_of_another_sweep_is_refused(tmp_path):
+def test_a_checkpoint_of_another_evaluation_is_refused(tmp_path):
     checkpoint = tmp_path / "sweep.jsonl"
     run_sweep(_Interruptible(None), Grid({"x": [1.0]}), checkpoint=checkpoint, progress=False)
-    with pytest.raises(InvalidInputError, match="another sweep"):
-        run_sweep(_Interruptible(None), Grid({"x": [2.0]}), checkpoint=checkpoint, progress=False)
+    with pytest.raises(InvalidInputError, match="another evaluation"):
+        run_sweep(computed_torque_point, Grid({"x": [1.0]}), checkpoint=checkpoint, progress=False)
+
+
+def test_a_larger_design_reuses_the_points_it_shares(tmp_path):
+    checkpoint = tmp_path / "sweep.jsonl"
+    small, large = Grid({"x": [0.0, 1.0, 2.0]}, seed=2), Grid({"x": [0.0, 1.0, 2.0, 3.0, 4.0]}, seed=2)
+    run_sweep(_Interruptible(None), small, checkpoint=checkpoint, progress=False)
+    again = _Interruptible(None)
+    table = run_sweep(again, large, checkpoint=checkpoint, progress=False)
+    assert again.calls == [3.0, 4.0] and table.metadata["resumed_points"] == 3
+    assert table.records() == run_sweep(_Interruptible(None), large, progress=False).records()
 
 
 def test_dask_backend_without_distributed_says_what_to_install(monkeypatch):
@@ -204,3 +217,22 @@ def test_sweep_command_refuses_bad_input_before_running(tmp_path, capsys, extra)
     assert main(["sweep", "computed-torque", *extra, "--out", str(tmp_path), "--serial"]) == 2
     assert "error" in capsys.readouterr().err
     assert not (tmp_path / "computed-torque.csv").exists()
+
+
+def test_wilson_interval_against_published_values_and_its_coverage():
+    from puma_control.sweeps.statistics import wilson_interval
+
+    # Newcombe (1998), Table I: 81/263 -> 0.2553-0.3662; 15/148 -> 0.0624-0.1605 (95 %).
+    assert wilson_interval(81, 263) == pytest.approx((0.2553, 0.3662), abs=5e-5)
+    assert wilson_interval(15, 148) == pytest.approx((0.0624, 0.1605), abs=5e-5)
+    low, high = wilson_interval(0, 20)
+    assert low == 0.0 and 0.13 < high < 0.17
+    assert wilson_interval(20, 20)[1] == 1.0 and wilson_interval(20, 20)[0] > 0.8
+    # Coverage of the 95 % interval over seeded binomial draws is close to nominal.
+    rng = np.random.default_rng(0)
+    p, n = 0.3, 50
+    draws = rng.binomial(n, p, 4000)
+    covered = np.mean([low <= p <= high for low, high in (wilson_interval(int(k), n) for k in draws)])
+    assert 0.93 < covered < 0.97
+    with pytest.raises(InvalidInputError):
+        wilson_interval(3, 2)

@@ -68,10 +68,10 @@ class NoiseLevels:
         tau: On joint torques, in [N m].
     """
 
-    q: float = 0.0
-    v: float = 0.0
-    a: float = 0.0
-    tau: float = 0.0
+    q: float | np.ndarray = 0.0
+    v: float | np.ndarray = 0.0
+    a: float | np.ndarray = 0.0
+    tau: float | np.ndarray = 0.0
 
 
 def measurements_from_run(

@@ -1,10 +1,12 @@
 """Append-only JSON-lines checkpoint of a sweep, keyed by point id, for resuming.
 
-The first line is a header naming the evaluation and the design; every later line is one
-finished :class:`~puma_control.sweeps.table.Row` (:meth:`Row.to_json`), written and flushed as
-soon as the point finishes. A sweep that is interrupted (Ctrl-C, a killed job, a lost node)
-and started again with the same checkpoint reads the finished rows and evaluates only the
-others. A last line cut short by the interruption is dropped (and cut off the file) before
+The first line is a header naming the evaluation (and the design that started the file);
+every later line is one finished :class:`~puma_control.sweeps.table.Row` (:meth:`Row.to_json`),
+written and flushed as soon as the point finishes. A sweep that is interrupted (Ctrl-C, a
+killed job, a lost node) and started again with the same checkpoint reads the finished rows
+and evaluates only the others. A point's id is a hash of its values and seed, so a larger
+design of the same evaluation (more samples, a finer grid) reuses every point it shares with
+the rows already in the file; a checkpoint of another evaluation is refused. A last line cut short by the interruption is dropped (and cut off the file) before
 new rows are appended.
 """
 
@@ -27,8 +29,8 @@ class Checkpoint:
 
     Args:
         path: The ``.jsonl`` file (created with its folder if missing).
-        header: What identifies the sweep (evaluation and design); a file that exists must
-            have been written for the same header.
+        header: What describes the sweep: ``evaluation`` (which a file that exists must
+            share) and ``design``.
     """
 
     def __init__(self, path: str | Path, header: dict[str, Any]) -> None:
@@ -56,9 +58,12 @@ class Checkpoint:
             header = json.loads(lines[0])
         except json.JSONDecodeError:
             header = None
-        if header != json.loads(json.dumps(self.header)):
+        if not isinstance(header, dict) or {k: header.get(k) for k in ("format", "evaluation")} != {
+            "format": FORMAT,
+            "evaluation": self.header.get("evaluation"),
+        }:
             raise InvalidInputError(
-                f"{self.path} is the checkpoint of another sweep (or not a checkpoint); "
+                f"{self.path} is the checkpoint of another evaluation (or not a checkpoint); "
                 "give a new --checkpoint path or delete the file to start over"
             )
         rows = [Row.from_json(json.loads(line)) for line in lines[1:]]

@@ -285,7 +285,7 @@ def _check_distribution(name: str, dist: object) -> None:
 
 class RandomDesign:
     """``samples`` seeded random points; each parameter drawn independently from its
-    distribution with ``numpy.random.default_rng(seed)``, parameters in the given order.
+    distribution, each point from its own generator (see :meth:`points`).
 
     Args:
         distributions: Parameter name -> distribution.
@@ -322,17 +322,15 @@ class RandomDesign:
         return (*self._distributions, *self._fixed)
 
     def points(self) -> list[Point]:
-        """The ``samples`` points; the same seed always gives the same points."""
-        rng = np.random.default_rng(self.seed)
-        columns = {name: dist.draw(rng, self.samples) for name, dist in self._distributions.items()}
-        return [
-            Point.make(
-                index,
-                {**{name: columns[name][index] for name in columns}, **self._fixed},
-                point_seed(self.seed, index),
-            )
-            for index in range(self.samples)
-        ]
+        """The ``samples`` points; the same seed always gives the same points, and point
+        ``i`` does not depend on ``samples`` (each point draws from its own generator,
+        ``SeedSequence(seed, spawn_key=(i, 1))``), so a larger design extends a smaller one."""
+        points = []
+        for index in range(self.samples):
+            rng = np.random.default_rng(np.random.SeedSequence(self.seed, spawn_key=(index, 1)))
+            drawn = {name: dist.draw(rng, 1)[0] for name, dist in self._distributions.items()}
+            points.append(Point.make(index, {**drawn, **self._fixed}, point_seed(self.seed, index)))
+        return points
 
     def describe(self) -> dict[str, Any]:
         """``{"kind": "random", "seed": ..., "samples": ..., "distributions": {...}, "fixed": {...}}``."""

@@ -101,7 +101,7 @@ def map_figures(table) -> dict[str, Figure]:
     gains = np.array([float(r.point.values.get("adaptation_gain", DEFAULTS["adaptation_gain"])) for r in table.rows])
     periods = np.array([float(r.point.values.get("control_period", DEFAULTS["control_period"])) for r in table.rows])
     ok = np.array([r.status == "ok" for r in table.rows])
-    figure = Figure(figsize=(7.0, 4.5), layout="constrained")
+    figure = Figure(figsize=(8.5, 4.5), layout="constrained")
     axes = figure.add_subplot()
     fine = np.geomspace(max(gains.min(), 1e-9) / 1.5, gains.max() * 1.5, 200)
     axes.plot(fine, 1e3 * np.array([predicted_largest_period(g) for g in fine]), "-", label=r"predicted $\omega T = 2$")
@@ -112,6 +112,6 @@ def map_figures(table) -> dict[str, Figure]:
     axes.set_xlabel("adaptation gain P (times I)")
     axes.set_ylabel("control period T [ms]")
     axes.grid(True, alpha=0.3)
-    axes.legend()
+    axes.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))
     figure.suptitle("Sliding adaptive control: stability against adaptation gain and control period")
     return {"adaptive_rate_map": figure}
