@@ -50,7 +50,7 @@ def test_joint_controllers_reject_a_reference_of_the_wrong_size():
 
     model = load_puma()
     for make in (lambda r: ComputedTorque(model, r), lambda r: SlidingAdaptive(model, r)):
-        with pytest.raises(InvalidInputError, match="2 components but the model has nq = 3"):
+        with pytest.raises(InvalidInputError, match="2 components but the model has nv = 3 joints"):
             make(Constant([0.0, 0.0]))
         with pytest.raises(InvalidInputError, match="evaluate"):
             make(np.zeros(3))

@@ -549,10 +549,10 @@ CASES = [
         "unknown frame 'tool0'",
     ),
     Case(
-        "continuous joint (nq != nv)",
-        load_edited(('name="elbow" type="revolute"', 'name="elbow" type="continuous"')),
+        "planar joint (3 DOF; continuous joints are supported)",
+        load_edited(('name="elbow" type="revolute"', 'name="elbow" type="planar"')),
         InvalidInputError,
-        "nq=3 != nv=2",
+        "only fixed-base arms of 1-DOF joints",
     ),
     Case(
         "floating joint",

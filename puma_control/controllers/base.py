@@ -153,8 +153,10 @@ def joint_reference(reference, model):  # -> Trajectory
         raise InvalidInputError(
             f"the reference must be a trajectory with evaluate(t) (see puma_control.trajectories), got {type(reference).__name__}"
         )
-    if getattr(reference, "dim", None) != model.nq:
+    if getattr(reference, "dim", None) != model.nv:
+        continuous = " (joint angles from the neutral configuration: continuous joints have nq > nv)"
         raise InvalidInputError(
-            f"the reference has {getattr(reference, 'dim', None)} components but the model has nq = {model.nq}"
+            f"the reference has {getattr(reference, 'dim', None)} components but the model has nv = {model.nv} "
+            f"joints{continuous if model.nq != model.nv else ''}"
         )
     return reference

@@ -39,6 +39,7 @@ import numpy as np
 
 from puma_control.controllers.sliding_adaptive import slotine_li_regressor
 from puma_control.errors import GainError, InvalidInputError
+from puma_control.model.configuration import configuration_of
 from puma_control.model.protocol import RobotModel
 from puma_control.model.task_space import task_space_dynamics
 from puma_control.trajectories import Trajectory
@@ -263,7 +264,7 @@ def sliding_adaptive_gains(
     span = duration if duration is not None else getattr(reference, "duration", 1.0)
     times = np.linspace(0.0, as_positive_scalar(span, "duration"), REFERENCE_SAMPLES)
     start = reference.evaluate(0.0)
-    k = omega_s * _symmetric(model.mass_matrix(as_vector(start.position, model.nq, "q_d(0)")))
+    k = omega_s * _symmetric(model.mass_matrix(configuration_of(model, as_vector(start.position, model.nv, "q_d(0)"))))
     gain = as_positive_scalar(adaptation_gain, "adaptation_gain")
     identity = np.eye(model.parameters().shape[0])
     worst = 0.0
@@ -272,7 +273,13 @@ def sliding_adaptive_gains(
         worst = max(
             worst,
             adaptation_sampling_ratio(
-                model, desired.position, desired.velocity, desired.velocity, desired.acceleration, identity, dt
+                model,
+                configuration_of(model, desired.position),
+                desired.velocity,
+                desired.velocity,
+                desired.acceleration,
+                identity,
+                dt,
             ),
         )
     if worst > 0.0:  # omega_a grows as sqrt(P)

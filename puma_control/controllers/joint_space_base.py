@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from puma_control.controllers.base import Measurement, elapsed, joint_reference
+from puma_control.model.configuration import tracking_error
 from puma_control.model.protocol import RobotModel, without_input_checks
 from puma_control.trajectories import Trajectory, TrajectoryPoint
 from puma_control.validation import as_vector
@@ -38,7 +39,7 @@ class JointSpaceController:
         self.reference = joint_reference(reference, model)
         self._dynamics = without_input_checks(model)  # the update checks q and v once
         self._t_prev: float | None = None
-        self._desired = np.zeros(model.nq)
+        self._desired = np.zeros(model.nv)
         self._error = np.zeros(model.nv)
 
     def reset(self, t0: float, measurement: Measurement) -> None:
@@ -57,7 +58,7 @@ class JointSpaceController:
         q = as_vector(measurement.q, model.nq, "measurement.q")
         v = as_vector(measurement.v, model.nv, "measurement.v")
         desired = self.reference.evaluate(t)
-        error = q - desired.position
+        error = tracking_error(model, q, desired.position)  # q - q_d; wrapped for continuous joints
         self._desired, self._error = desired.position, error
         return q, v, desired, error
 

@@ -49,6 +49,7 @@ import numpy as np
 from puma_control.controllers.base import Measurement, gain_matrix
 from puma_control.controllers.joint_space_base import JointSpaceController
 from puma_control.errors import GainError, InvalidInputError
+from puma_control.model.configuration import configuration_of
 from puma_control.model.disturbance_bound import EndEffectorForceBound
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory
@@ -161,7 +162,7 @@ class SlidingRobust(JointSpaceController):
         """
         q = as_vector(measurement.q, self.model.nq, "measurement.q")
         desired = self.reference.evaluate(t0)
-        at = desired.position if self.bound_at == "desired" else q
+        at = configuration_of(self.model, desired.position) if self.bound_at == "desired" else q
         self._phi = (
             self.phi0.copy() if self.phi0 is not None else (self._evaluate_bound(at, None) + self.eta) / self.lam
         )
@@ -182,7 +183,9 @@ class SlidingRobust(JointSpaceController):
         mass = self._dynamics.mass_matrix(q) if self.dynamics == "matrices" else None
         bound_now = self._evaluate_bound(q, mass if self._share_mass else None)
         filter_input = (
-            self._evaluate_bound(desired.position, None) if self.bound_at == "desired" else bound_now
+            self._evaluate_bound(configuration_of(self.model, desired.position), None)
+            if self.bound_at == "desired"
+            else bound_now
         ) + self.eta
         if dt > 0.0:
             if dt != self._decay_dt:

@@ -41,6 +41,22 @@ def _inertia_from_parameters(parameters: np.ndarray) -> pin.Inertia:
     return pin.Inertia(0.0, np.zeros(3), rotational)
 
 
+_ONE_DOF_CONFIGURATIONS = {1, 2}
+"""Configuration sizes of 1-DOF joints: revolute and prismatic (1), continuous (2: cos, sin)."""
+
+
+def _check_one_dof_joints(model: pin.Model) -> None:
+    """Refuse models with a joint of more than one velocity (floating base, spherical, planar)."""
+    for joint_id in range(1, model.njoints):
+        joint = model.joints[joint_id]
+        if joint.nv != 1 or joint.nq not in _ONE_DOF_CONFIGURATIONS:
+            raise InvalidInputError(
+                f"joint {model.names[joint_id]!r} of {model.name!r} is a {joint.shortname()} with nq={joint.nq}, "
+                f"nv={joint.nv}; only fixed-base arms of 1-DOF joints (revolute, prismatic, continuous) are "
+                "supported (lock the joint, or load the robot without its floating base)"
+            )
+
+
 class PinocchioModel:
     """Rigid-body dynamics of a fixed-base arm, backed by Pinocchio.
 
@@ -81,11 +97,7 @@ class PinocchioModel:
         named_configurations: Mapping[str, np.ndarray] | None = None,
         check_inputs: bool = True,
     ) -> None:
-        if model.nq != model.nv:
-            raise InvalidInputError(
-                f"model {model.name!r} has nq={model.nq} != nv={model.nv}; only fixed-base arms with "
-                "revolute or prismatic joints are supported (lock or remove continuous and floating joints)"
-            )
+        _check_one_dof_joints(model)
         self._model = model
         self._data = model.createData()
         self.name = name or model.name
@@ -251,6 +263,29 @@ class PinocchioModel:
     def body_coms(self) -> np.ndarray:
         """Centre of mass of each moving body in its joint frame, in [m], shape (nbodies, 3)."""
         return np.array([inertia.lever for inertia in self._model.inertias[1:]])
+
+    # ----------------------------------------------------------------------------- configurations
+
+    def neutral(self) -> np.ndarray:
+        """The neutral configuration (all angles zero; ``cos = 1, sin = 0`` for a continuous
+        joint), shape (nq,)."""
+        return np.array(pin.neutral(self._model))
+
+    def integrate(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """The configuration reached from ``q`` by the tangent displacement ``v`` (joint angles
+        in [rad] or [m], shape (nv,)) in unit time, shape (nq,): ``q + v`` for revolute and
+        prismatic joints, a rotation of (cos, sin) for a continuous one."""
+        return np.array(pin.integrate(self._model, self._q(q), self._v(v)))
+
+    def difference(self, q0: np.ndarray, q1: np.ndarray) -> np.ndarray:
+        """The tangent displacement from ``q0`` to ``q1``, shape (nv,): ``q1 - q0``, wrapped
+        into (-pi, pi] for continuous joints.
+
+        Args:
+            q0: Start configuration, shape (nq,).
+            q1: End configuration, shape (nq,).
+        """
+        return np.array(pin.difference(self._model, self._q(q0), self._q(q1)))
 
     def _frame_id(self, frame: str | None) -> int:
         name = self.ee_frame if frame is None else frame

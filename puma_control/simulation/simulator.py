@@ -20,6 +20,7 @@ from puma_control.environment.base import EndEffectorState, Environment, Environ
 from puma_control.environment.joint_limits import JointLimits
 from puma_control.environment.penalty import SurfaceProperties
 from puma_control.errors import InvalidInputError, JointLimitError, SimulationDivergedError
+from puma_control.model.configuration import integrate
 from puma_control.model.protocol import RobotModel, frame_pose_and_jacobian, without_input_checks
 from puma_control.simulation.integrators import INTEGRATORS
 from puma_control.simulation.plant_effects import PlantEffects
@@ -61,8 +62,6 @@ class Simulator:
         max_joint_speed: float = 1e3,
         joint_limits: JointLimits | str | None = "warn",
     ) -> None:
-        if plant.nq != plant.nv:
-            raise InvalidInputError("the simulator needs nq == nv (a fixed-base arm with 1-DOF joints)")
         if not (callable(getattr(controller, "update", None)) and callable(getattr(controller, "reset", None))):
             raise InvalidInputError(
                 f"{type(controller).__name__} is not a controller: it needs reset(t0, m) and update(t, m)"
@@ -87,6 +86,7 @@ class Simulator:
             self.joint_limits if self.joint_limits is not None and self.joint_limits.mode == "spring" else None
         )
         self._tau = np.zeros(plant.nv)
+        self._chart_origin: np.ndarray | None = None
         self._at_step_start: tuple = (None, None, None, None)  # (y, J, f_ext, env rate) at t_k
 
     @property
@@ -96,6 +96,12 @@ class Simulator:
 
     # --------------------------------------------------------------------------- dynamics
 
+    def _configuration(self, coordinates: np.ndarray) -> np.ndarray:
+        """q (nq,) from the integrated coordinates: q itself, or integrate(q0, theta)."""
+        if self._chart_origin is None:
+            return coordinates
+        return integrate(self._plant, self._chart_origin, coordinates)
+
     def _end_effector(self, q: np.ndarray, v: np.ndarray) -> tuple[EndEffectorState, np.ndarray]:
         pose, jacobian = frame_pose_and_jacobian(self._plant, q)
         twist = jacobian @ v
@@ -103,7 +109,7 @@ class Simulator:
 
     def _derivative(self, t: float, y: np.ndarray) -> np.ndarray:
         n = self.plant.nv
-        q, v = y[:n], y[n : 2 * n]
+        q, v = self._configuration(y[:n]), y[n : 2 * n]
         tau = self._tau
         friction = self.effects.friction
         if friction is not None:
@@ -161,7 +167,11 @@ class Simulator:
         rng = np.random.default_rng(noise.seed) if noise is not None else None
         recorder = _Recorder(steps + 1, plant.nq, n)
         delayed: deque[Measurement] = deque(maxlen=self.effects.control_delay + 1)
-        y = np.concatenate((q0, v0, self.environment.initial_state()))
+        # Continuous joints (nq != nv): integrate the tangent displacement theta from q0,
+        # q = integrate(q0, theta), whose rate is exactly v (see model/configuration.py).
+        self._chart_origin = q0 if plant.nq != n else None
+        start = np.zeros(n) if self._chart_origin is not None else q0
+        y = np.concatenate((start, v0, self.environment.initial_state()))
         limit = self.effects.torque_limit
         telemetry = getattr(self.controller, "telemetry", None)
         started = time.perf_counter()
@@ -171,7 +181,7 @@ class Simulator:
 
         for k in range(steps + 1):
             t = t0 + k * self.dt
-            q, v = y[:n], y[n : 2 * n]
+            q, v = self._configuration(y[:n]), y[n : 2 * n]
             ee, jacobian = self._end_effector(q, v)
             if self.environment:
                 wrench, contact, environment_rate = self.environment.evaluate(t, ee, y[2 * n :])
@@ -213,7 +223,7 @@ class Simulator:
                     recorder,
                 )
             if limits is not None:
-                outside = limits.check(t + self.dt, y[:n])
+                outside = limits.check(t + self.dt, self._configuration(y[:n]))
                 if outside is not None and limits.mode == "error":
                     raise JointLimitError(
                         f"a joint left its position limits at {outside}; choose joint_limits='warn' or 'spring' "
