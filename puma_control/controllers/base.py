@@ -26,8 +26,7 @@ the simulator records after each ``update``; an optional ``describe()`` returns 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -35,9 +34,9 @@ from puma_control.errors import GainError, InvalidInputError
 from puma_control.validation import as_broadcast_vector
 
 
-@dataclass(frozen=True)
-class Measurement:
-    """What the controller sees at one control instant.
+class Measurement(NamedTuple):
+    """What the controller sees at one control instant (immutable; built by the simulator at
+    every control step, so it is a light named tuple).
 
     Attributes:
         t: Time, in [s].

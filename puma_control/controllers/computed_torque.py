@@ -62,7 +62,7 @@ class ComputedTorque(JointSpaceController):
         if kp is not None and kd is not None:
             u = desired.acceleration - kd * (v - desired.velocity) - kp * error
         else:
-            u = desired.acceleration - self.kd @ (v - desired.velocity) - self.kp @ error
+            u = desired.acceleration - self.kd.dot(v - desired.velocity) - self.kp.dot(error)
         # H u + C v + g in one RNEA call.
         return self._dynamics.inverse_dynamics(q, v, u)
 

@@ -228,8 +228,8 @@ class HybridForceMotion(TaskSpaceBase):
             self._integral = self._integral + dt * self._held_error
         self._t_last = t
 
-        normal_force = self.omega_f @ force
-        normal = math.sqrt(normal_force @ normal_force)  # as numpy.linalg.norm, without its overhead
+        normal_force = self.omega_f.dot(force)
+        normal = math.sqrt(normal_force.dot(normal_force))  # as numpy.linalg.norm, without its overhead
         if self._engaged:
             self._engaged = normal >= self.release_force
         elif normal >= self.engage_force:
@@ -240,25 +240,25 @@ class HybridForceMotion(TaskSpaceBase):
         state = self._task_state(measurement.q, measurement.v)
         ts = state.dynamics
         p_error = state.position - desired.position
-        u_p = desired.acceleration + self.kd @ (desired.velocity - state.velocity) - self.kp @ p_error
+        u_p = desired.acceleration + self.kd.dot(desired.velocity - state.velocity) - self.kp.dot(p_error)
         f_desired = self.desired_force(t)
         f_error = f_desired - force
         if self._engaged:
-            u_f = f_desired + self.kf @ f_error - self.kdf @ state.velocity
+            u_f = f_desired + self.kf.dot(f_error) - self.kdf.dot(state.velocity)
             if self._integrating:
-                u_f = u_f + self.ki @ self._integral
-            command = self.omega_f @ u_f
-            task_force = ts.inertia @ (self.omega_p @ u_p) + ts.coriolis_force + ts.gravity_force + command
-            self._held_error = self.omega_f @ f_error
+                u_f = u_f + self.ki.dot(self._integral)
+            command = self.omega_f.dot(u_f)
+            task_force = ts.inertia.dot(self.omega_p.dot(u_p)) + ts.coriolis_force + ts.gravity_force + command
+            self._held_error = self.omega_f.dot(f_error)
         else:
             command = np.zeros(TASK_DIM)
-            task_force = ts.inertia @ u_p + ts.coriolis_force + ts.gravity_force
+            task_force = ts.inertia.dot(u_p) + ts.coriolis_force + ts.gravity_force
             self._held_error = np.zeros(TASK_DIM)
 
         self._command = command
         self._p_desired, self._p_error = desired.position, p_error
         self._f_desired, self._f_measured, self._f_error = f_desired, force, f_error
-        return ts.jacobian.T @ task_force
+        return ts.jacobian.T.dot(task_force)
 
     def telemetry(self) -> dict[str, object]:
         """See the class docstring for the keys."""

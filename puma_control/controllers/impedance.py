@@ -87,14 +87,14 @@ class TaskSpaceImpedance(TaskSpaceBase):
         desired = self.reference.evaluate(t)
         error = state.position - desired.position
         force = (
-            ts.inertia @ desired.acceleration
-            + self.damping @ (desired.velocity - state.velocity)
-            - self.stiffness @ error
+            ts.inertia.dot(desired.acceleration)
+            + self.damping.dot(desired.velocity - state.velocity)
+            - self.stiffness.dot(error)
             + ts.coriolis_force
             + ts.gravity_force
         )
         self._desired, self._error, self._force, self._inertia = desired.position, error, force, ts.inertia
-        return ts.jacobian.T @ force
+        return ts.jacobian.T.dot(force)
 
     def telemetry(self) -> dict[str, object]:
         """``p_desired``, ``p_error``, ``task_force``, ``task_inertia``, ``singular``,

@@ -148,13 +148,13 @@ class ParallelForceMotion(TaskSpaceBase):
         if dt > 0.0:
             if not abs(dt - self._discrete_dt) <= 1e-9 * dt:  # a new period (round-off aside), or the first
                 self._discretise(dt)
-            self._filter = self._phi @ self._filter + self._gamma @ self._held_error
+            self._filter = self._phi.dot(self._filter) + self._gamma.dot(self._held_error)
             self._t_last = float(t)
         f_desired = self.desired_force(t)
         f_error = f_desired - force
         n = TASK_DIM
         p_f, v_f = self._filter[:n], self._filter[n:]
-        a_f = self._ka_inv @ f_error - self._ka_inv_kv @ v_f
+        a_f = self._ka_inv.dot(f_error) - self._ka_inv_kv.dot(v_f)
         desired = self.reference.evaluate(t)
         p_r = desired.position + p_f
         v_r = desired.velocity + v_f
@@ -163,14 +163,14 @@ class ParallelForceMotion(TaskSpaceBase):
         state = self._task_state(measurement.q, measurement.v)
         ts = state.dynamics
         p_error = state.position - p_r
-        u0 = a_r + self._hm_inv_d @ (v_r - state.velocity) - self._hm_inv_k @ p_error
-        task_force = ts.inertia @ u0 + ts.coriolis_force + ts.gravity_force + force
+        u0 = a_r + self._hm_inv_d.dot(v_r - state.velocity) - self._hm_inv_k.dot(p_error)
+        task_force = ts.inertia.dot(u0) + ts.coriolis_force + ts.gravity_force + force
 
         self._held_error = f_error
         self._filter_acceleration = a_f
         self._p_desired, self._p_reference, self._p_error = desired.position, p_r, p_error
         self._f_desired, self._f_measured, self._f_error = f_desired, force, f_error
-        return ts.jacobian.T @ task_force
+        return ts.jacobian.T.dot(task_force)
 
     @property
     def filter_state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

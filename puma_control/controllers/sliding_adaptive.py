@@ -248,8 +248,8 @@ class SlidingAdaptive(JointSpaceController):
             v_r = desired.velocity - self._lam_diagonal * error
             a_r = desired.acceleration - self._lam_diagonal * error_rate
         else:
-            v_r = desired.velocity - self.lam @ error
-            a_r = desired.acceleration - self.lam @ error_rate
+            v_r = desired.velocity - self.lam.dot(error)
+            a_r = desired.acceleration - self.lam.dot(error_rate)
         self._s = v - v_r
         return q, v, v_r, a_r
 
@@ -276,9 +276,9 @@ class SlidingAdaptive(JointSpaceController):
                 self._gradient *= dt
                 self._estimate -= self._gradient
             else:
-                self._estimate -= dt * (self.adaptation_gain @ self._gradient)
-        feedback = self._k_diagonal * s if self._k_diagonal is not None else self.k @ s
-        return y_sl @ self._estimate - feedback
+                self._estimate -= dt * self.adaptation_gain.dot(self._gradient)
+        feedback = self._k_diagonal * s if self._k_diagonal is not None else self.k.dot(s)
+        return y_sl.dot(self._estimate) - feedback
 
     def _extra_telemetry(self) -> dict[str, np.ndarray]:
         return {"s": self._s, "parameter_estimate": self._estimate.copy()}

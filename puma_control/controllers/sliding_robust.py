@@ -204,7 +204,7 @@ class SlidingRobust(JointSpaceController):
         self._s, self._k, self._bound_now = s, gain, bound_now
         if mass is None:
             return self._dynamics.inverse_dynamics(q, v, u)
-        return mass @ u + self._dynamics.nonlinear_effects(q, v)
+        return mass.dot(u) + self._dynamics.nonlinear_effects(q, v)
 
     def _extra_telemetry(self) -> dict[str, np.ndarray]:
         return {

@@ -76,9 +76,9 @@ class EndEffectorForceBound:
             return jacobian
         rotation = self._model.frame_pose(q, self.frame)[:3, :3]
         out = np.empty_like(jacobian)
-        out[:3] = rotation.T @ jacobian[:3]
+        out[:3] = rotation.T.dot(jacobian[:3])
         if self._rows == 6:
-            out[3:] = rotation.T @ jacobian[3:]
+            out[3:] = rotation.T.dot(jacobian[3:])
         return out
 
     def matrix(self, q: np.ndarray, mass_matrix: np.ndarray | None = None) -> np.ndarray:
@@ -95,7 +95,7 @@ class EndEffectorForceBound:
 
     def __call__(self, q: np.ndarray, mass_matrix: np.ndarray | None = None) -> np.ndarray:
         """F(q) in [rad/s²], shape (nv,)."""
-        return np.abs(self.matrix(q, mass_matrix)) @ self.d_max
+        return np.abs(self.matrix(q, mass_matrix)).dot(self.d_max)
 
     def worst_force(self, q: np.ndarray, joint: int) -> np.ndarray:
         """The force (wrench) of the box, in the box's axes, that attains ``F_joint(q)``."""

@@ -327,6 +327,8 @@ class PinocchioModel:
         f_ext: np.ndarray | None = None,
         frame: str | None = None,
     ) -> np.ndarray:
+        if f_ext is None and not self._check_inputs:  # the simulator's inner loop
+            return pin.aba(self._model, self._data, q, v, tau)
         q, v, tau = self._q(q), self._v(v), self._v(tau, "tau")
         if f_ext is not None:
             tau = tau + self.external_torque(q, f_ext, frame)
@@ -368,6 +370,37 @@ class PinocchioModel:
         frame_id = self._frame_id(frame)
         jacobian = pin.computeFrameJacobian(self._model, self._data, self._q(q), frame_id, _LWA)
         return self._data.oMf[frame_id].homogeneous, jacobian  # the call updated oMf[frame_id]
+
+    def frame_positions_and_velocities(
+        self, q: np.ndarray, v: np.ndarray, frame: str | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Origin and linear velocity of ``frame`` at many states, world axes (one forward
+        kinematics pass per row).
+
+        Args:
+            q: Joint positions, in [rad] (or [m]), shape (N, nq).
+            v: Joint velocities, in [rad/s] (or [m/s]), shape (N, nv).
+            frame: Frame name (default: :attr:`ee_frame`).
+
+        Returns:
+            Positions in [m] and linear velocities in [m/s], each of shape (N, 3).
+        """
+        frame_id = self._frame_id(frame)
+        model, data = self._model, self._data
+        q, v = np.asarray(q, dtype=np.float64), np.asarray(v, dtype=np.float64)
+        if q.ndim != 2 or q.shape[1] != model.nq or v.shape != (q.shape[0], model.nv):
+            raise InvalidInputError(
+                f"q and v must have shapes (N, {model.nq}) and (N, {model.nv}), got {q.shape} and {v.shape}"
+            )
+        if self._check_inputs and not (np.isfinite(q).all() and np.isfinite(v).all()):
+            raise InvalidInputError("q or v contains NaN or inf")
+        positions, velocities = np.empty((len(q), 3)), np.empty((len(q), 3))
+        forward, placement, velocity = pin.forwardKinematics, pin.updateFramePlacement, pin.getFrameVelocity
+        for k in range(len(q)):
+            forward(model, data, q[k], v[k])
+            positions[k] = placement(model, data, frame_id).translation
+            velocities[k] = velocity(model, data, frame_id, _LWA).linear
+        return positions, velocities
 
     def frame_dynamics_terms(self, q: np.ndarray, v: np.ndarray, frame: str | None = None) -> FrameDynamicsTerms:
         """Pose, Jacobian, drift ``J' v``, H, ``C v + g`` and g from one ``computeAllTerms`` pass

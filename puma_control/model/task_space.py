@@ -65,7 +65,7 @@ class TaskSpaceDynamics:
 
     def joint_torque(self, task_force: np.ndarray) -> np.ndarray:
         """Joint torques ``J^T F`` that produce the task force ``F``, in [N m], shape (nv,)."""
-        return self.jacobian.T @ task_force
+        return self.jacobian.T.dot(task_force)
 
 
 def task_space_dynamics(
@@ -106,22 +106,22 @@ def task_space_dynamics(
 
     sigma_min = float(singular_values(jacobian)[-1])
     h_inv_jt = solve(terms.mass_matrix, jacobian.T)  # H^-1 J^T
-    mobility = jacobian @ h_inv_jt  # J H^-1 J^T
+    mobility = jacobian.dot(h_inv_jt)  # J H^-1 J^T (ndarray.dot: less overhead than @)
     damped = sigma_min < singular_threshold
     if damped:
         rho = damping**2 * (1.0 - (sigma_min / singular_threshold) ** 2) * np.trace(mobility) / m
         mobility = mobility + rho * np.eye(m)
     inertia = inverse(mobility)
     inertia = 0.5 * (inertia + inertia.T)
-    jbar_t = inertia @ h_inv_jt.T  # Jbar^T = Hp J H^-1
+    jbar_t = inertia.dot(h_inv_jt.T)  # Jbar^T = Hp J H^-1
     return TaskSpaceDynamics(
         position=terms.pose[:3, 3].copy(),
         jacobian=jacobian,
         jacobian_dot_v=jacobian_dot_v,
-        velocity=jacobian @ np.asarray(v, dtype=np.float64),
+        velocity=jacobian.dot(np.asarray(v, dtype=np.float64)),
         inertia=inertia,
-        coriolis_force=jbar_t @ coriolis - inertia @ jacobian_dot_v,
-        gravity_force=jbar_t @ gravity,
+        coriolis_force=jbar_t.dot(coriolis) - inertia.dot(jacobian_dot_v),
+        gravity_force=jbar_t.dot(gravity),
         jacobian_inverse_transpose=jbar_t,
         min_singular_value=sigma_min,
         damped=bool(damped),

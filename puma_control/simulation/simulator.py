@@ -9,6 +9,7 @@ environment applies at the end-effector frame (world axes).
 
 from __future__ import annotations
 
+import math
 import time
 from collections import deque
 from typing import Any
@@ -22,9 +23,10 @@ from puma_control.environment.penalty import SurfaceProperties
 from puma_control.errors import InvalidInputError, JointLimitError, SimulationDivergedError
 from puma_control.model.configuration import integrate
 from puma_control.model.protocol import RobotModel, frame_pose_and_jacobian, without_input_checks
-from puma_control.simulation.integrators import INTEGRATORS
+from puma_control.simulation.integrators import INTEGRATORS, JOINT_STEPPERS
 from puma_control.simulation.plant_effects import PlantEffects
 from puma_control.simulation.progress import ProgressCallback, current_progress
+from puma_control.simulation.recorder import Recorder
 from puma_control.simulation.result import SimulationResult
 from puma_control.validation import as_positive_scalar, as_vector
 
@@ -104,8 +106,19 @@ class Simulator:
 
     def _end_effector(self, q: np.ndarray, v: np.ndarray) -> tuple[EndEffectorState, np.ndarray]:
         pose, jacobian = frame_pose_and_jacobian(self._plant, q)
-        twist = jacobian @ v
+        twist = jacobian.dot(v)
         return EndEffectorState(pose[:3, 3], twist[:3], pose[:3, :3], twist[3:]), jacobian
+
+    def _joint_dynamics(self, coordinates: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """Joint accelerations at the integrated coordinates under ``tau``, the joint friction
+        and the end stops, no environment."""
+        q = self._configuration(coordinates)
+        friction = self.effects.friction
+        if friction is not None:
+            tau = tau + friction.torque(v)
+        if self._stops is not None:
+            tau = tau + self._stops.torque(q, v)
+        return self._plant.forward_dynamics(q, v, tau)
 
     def _derivative(self, t: float, y: np.ndarray) -> np.ndarray:
         n = self.plant.nv
@@ -121,7 +134,7 @@ class Simulator:
             if y is not cached_y:  # the first stage of a step reuses what the logging computed
                 ee, jacobian = self._end_effector(q, v)
                 wrench, _, environment_rate = self.environment.evaluate(t, ee, y[2 * n :])
-            accel = self._plant.forward_dynamics(q, v, tau + jacobian.T @ wrench)
+            accel = self._plant.forward_dynamics(q, v, tau + jacobian.T.dot(wrench))
             return np.concatenate((v, accel, environment_rate))
         return np.concatenate((v, self._plant.forward_dynamics(q, v, tau)))
 
@@ -162,77 +175,97 @@ class Simulator:
             limits.check_start(q0)
             limits.reset()
         steps = int(round(duration / self.dt))
+        environment = self.environment if self.environment else None
         step = INTEGRATORS[self.integrator]
+        joint_step = JOINT_STEPPERS[self.integrator](n, self.dt)
         noise = self.effects.noise
         rng = np.random.default_rng(noise.seed) if noise is not None else None
-        recorder = _Recorder(steps + 1, plant.nq, n)
+        recorder = Recorder(steps + 1, plant.nq, n, self.control_steps, t0, self.dt)
         delayed: deque[Measurement] = deque(maxlen=self.effects.control_delay + 1)
         # Continuous joints (nq != nv): integrate the tangent displacement theta from q0,
         # q = integrate(q0, theta), whose rate is exactly v (see model/configuration.py).
         self._chart_origin = q0 if plant.nq != n else None
         start = np.zeros(n) if self._chart_origin is not None else q0
         y = np.concatenate((start, v0, self.environment.initial_state()))
+        coordinates, v = y[:n], y[n : 2 * n]
         limit = self.effects.torque_limit
         telemetry = getattr(self.controller, "telemetry", None)
+        speed_squared = self.max_joint_speed**2
+        no_contact = np.zeros(3)
         started = time.perf_counter()
-        tau_command = np.zeros(n)
         progress = progress if progress is not None else current_progress()
         report_every = max(1, steps // 100) if progress is not None else steps + 1
+        delay, update = self.effects.control_delay, self.controller.update
+        plain = self.effects.friction is None and self._stops is None and self._chart_origin is None
+        joint_dynamics = self._plant.forward_dynamics if plain else self._joint_dynamics
 
         for k in range(steps + 1):
             t = t0 + k * self.dt
-            q, v = self._configuration(y[:n]), y[n : 2 * n]
-            ee, jacobian = self._end_effector(q, v)
-            if self.environment:
-                wrench, contact, environment_rate = self.environment.evaluate(t, ee, y[2 * n :])
+            q = self._configuration(coordinates)
+            recorder.q[k] = q
+            recorder.v[k] = v
+            contact_force = no_contact
+            if environment is not None:
+                ee, jacobian = self._end_effector(q, v)
+                wrench, contact, environment_rate = environment.evaluate(t, ee, y[2 * n :])
                 self._at_step_start = (y, jacobian, wrench, environment_rate)
-                environment_log = self.environment.log(t, ee, y[2 * n :])
-            else:
-                wrench = contact = np.zeros(6)
-                environment_log = {}
+                contact_force = -contact[:3]
+                recorder.interaction(k, ee, wrench, contact_force, environment.log(t, ee, y[2 * n :]))
             if k % self.control_steps == 0:
-                measurement = self._measure(t, q, v, -contact[:3], rng)
-                delayed.append(measurement)
-                seen = delayed[0]
+                if noise is None and environment is None:
+                    measurement = Measurement(t, q.copy(), v.copy())
+                else:
+                    measurement = self._measure(t, q, v, contact_force, rng)
+                if delay:
+                    delayed.append(measurement)
+                    measurement = delayed[0]
                 if k == 0:
-                    self.controller.reset(t, seen)
-                tau_command = np.asarray(self.controller.update(t, seen), dtype=np.float64)
+                    self.controller.reset(t, measurement)
+                tau_command = update(t, measurement)
+                if type(tau_command) is not np.ndarray or tau_command.dtype != np.float64:
+                    tau_command = np.asarray(tau_command, dtype=np.float64)
                 if tau_command.shape != (n,):
                     raise InvalidInputError(
                         f"{type(self.controller).__name__}.update returned shape {tau_command.shape}, expected ({n},)"
                     )
-                if not np.isfinite(tau_command).all():
+                if not math.isfinite(tau_command.dot(tau_command)) and not np.isfinite(tau_command).all():
                     raise self._diverged(
                         f"the controller returned a non-finite torque {tau_command} at t = {t:.6g} s", t, recorder
                     )
                 self._tau = tau_command if limit is None else np.clip(tau_command, -limit, limit)
-                telemetry_now = telemetry() if telemetry is not None else {}
-            recorder.record(
-                k, t, q, v, self._tau, tau_command, ee, wrench, -contact[:3], telemetry_now, environment_log
-            )
+                recorder.control(k, self._tau, tau_command, telemetry() if telemetry is not None else {})
+            recorder.rows = k + 1
             if progress is not None and (k % report_every == 0 or k == steps):
                 progress(k * self.dt, duration)
             if k == steps:
                 break
-            y = step(self._derivative, t, y, self.dt, n)
-            if not np.isfinite(y).all() or np.abs(y[n : 2 * n]).max() > self.max_joint_speed:
-                raise self._diverged(
-                    f"simulation diverged at t = {t + self.dt:.6g} s: q = {y[:n]}, v = {y[n : 2 * n]} "
-                    f"(non-finite or a joint speed above {self.max_joint_speed:g} rad/s); lower the gains or the step",
-                    t + self.dt,
-                    recorder,
-                )
+            if environment is None:
+                coordinates, v = joint_step(joint_dynamics, coordinates, v, self._tau)
+                state_square = coordinates.dot(coordinates)
+            else:
+                y = step(self._derivative, t, y, self.dt, n)
+                coordinates, v = y[:n], y[n : 2 * n]
+                state_square = y.dot(y)
+            if not (v.dot(v) <= speed_squared and math.isfinite(state_square)):  # quick and conservative
+                state = y if environment is not None else np.concatenate((coordinates, v))
+                if not np.isfinite(state).all() or np.abs(v).max() > self.max_joint_speed:
+                    raise self._diverged(
+                        f"simulation diverged at t = {t + self.dt:.6g} s: q = {coordinates}, v = {v} (non-finite "
+                        f"or a joint speed above {self.max_joint_speed:g} rad/s); lower the gains or the step",
+                        t + self.dt,
+                        recorder,
+                    )
             if limits is not None:
-                outside = limits.check(t + self.dt, self._configuration(y[:n]))
+                outside = limits.check(t + self.dt, self._configuration(coordinates))
                 if outside is not None and limits.mode == "error":
                     raise JointLimitError(
                         f"a joint left its position limits at {outside}; choose joint_limits='warn' or 'spring' "
                         "to go on, or keep the motion inside the limits",
                         time=t + self.dt,
-                        result=recorder.result(self._metadata("left joint limits", float("nan"), t + self.dt)),
+                        result=self._partial(recorder, "left joint limits", t + self.dt),
                     )
         wall_time = time.perf_counter() - started
-        return recorder.result(self._metadata("completed", wall_time))
+        return recorder.result(self._metadata("completed", wall_time), None if environment else self._plant)
 
     def _measure(self, t: float, q: np.ndarray, v: np.ndarray, contact_force: np.ndarray, rng) -> Measurement:
         noise = self.effects.noise
@@ -245,10 +278,13 @@ class Simulator:
                 force = force + rng.normal(0.0, noise.force_std, 3)
         return Measurement(t=t, q=q, v=v, contact_force=force)
 
-    def _diverged(self, message: str, t: float, recorder: _Recorder) -> SimulationDivergedError:
-        return SimulationDivergedError(
-            message, time=t, result=recorder.result(self._metadata("diverged", float("nan"), t))
-        )
+    def _partial(self, recorder: Recorder, status: str, t: float) -> SimulationResult:
+        """The rows computed before a failure at ``t`` [s]."""
+        plant = None if self.environment else self._plant
+        return recorder.result(self._metadata(status, float("nan"), t), plant)
+
+    def _diverged(self, message: str, t: float, recorder: Recorder) -> SimulationDivergedError:
+        return SimulationDivergedError(message, time=t, result=self._partial(recorder, "diverged", t))
 
     def _metadata(self, status: str, wall_time: float, failed_at: float | None = None) -> dict[str, Any]:
         import pinocchio
@@ -279,60 +315,3 @@ class Simulator:
             "joint_limits": self.joint_limits.summary() if self.joint_limits is not None else None,
             "versions": {"puma_control": __version__, "pinocchio": pinocchio.__version__, "numpy": np.__version__},
         }
-
-
-class _Recorder:
-    """Preallocated arrays for the rows of one run."""
-
-    def __init__(self, rows: int, nq: int, nv: int) -> None:
-        self.rows = 0
-        self.t = np.empty(rows)
-        self.q = np.empty((rows, nq))
-        self.v = np.empty((rows, nv))
-        self.tau = np.empty((rows, nv))
-        self.tau_command = np.empty((rows, nv))
-        self.ee_position = np.empty((rows, 3))
-        self.ee_velocity = np.empty((rows, 3))
-        self.external_wrench = np.empty((rows, 6))
-        self.contact_force = np.empty((rows, 3))
-        self.telemetry: dict[str, np.ndarray] = {}
-        self.environment: dict[str, np.ndarray] = {}
-
-    @staticmethod
-    def _store(table: dict[str, np.ndarray], k: int, values: dict, capacity: int) -> None:
-        for key, value in values.items():
-            if key not in table:
-                table[key] = np.full((capacity, *np.shape(value)), np.nan)
-            table[key][k] = value
-
-    def record(self, k, t, q, v, tau, tau_command, ee, wrench, contact_force, telemetry, environment) -> None:
-        self.t[k] = t
-        self.q[k] = q
-        self.v[k] = v
-        self.tau[k] = tau
-        self.tau_command[k] = tau_command
-        self.ee_position[k] = ee.position
-        self.ee_velocity[k] = ee.velocity
-        self.external_wrench[k] = wrench
-        self.contact_force[k] = contact_force
-        capacity = self.t.shape[0]
-        self._store(self.telemetry, k, telemetry, capacity)
-        self._store(self.environment, k, environment, capacity)
-        self.rows = k + 1
-
-    def result(self, metadata: dict[str, Any]) -> SimulationResult:
-        n = self.rows
-        return SimulationResult(
-            t=self.t[:n].copy(),
-            q=self.q[:n].copy(),
-            v=self.v[:n].copy(),
-            tau=self.tau[:n].copy(),
-            tau_command=self.tau_command[:n].copy(),
-            ee_position=self.ee_position[:n].copy(),
-            ee_velocity=self.ee_velocity[:n].copy(),
-            external_wrench=self.external_wrench[:n].copy(),
-            contact_force=self.contact_force[:n].copy(),
-            telemetry={k: v[:n].copy() for k, v in self.telemetry.items()},
-            environment={k: v[:n].copy() for k, v in self.environment.items()},
-            metadata=metadata,
-        )

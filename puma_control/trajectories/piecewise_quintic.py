@@ -175,7 +175,8 @@ class PiecewiseQuintic(TrajectoryBase):
         tau = t - self._times_list[k]
         tau2 = tau * tau
         tau4 = tau2 * tau2
-        out = np.array((1.0, tau, tau2, tau2 * tau, tau4, tau4 * tau)) @ self._segment_tables[k]
+        # ndarray.dot: the same product as @ (as sample() computes it), with less overhead.
+        out = np.array((1.0, tau, tau2, tau2 * tau, tau4, tau4 * tau)).dot(self._segment_tables[k])
         n = self._dim
         return TrajectoryPoint(out[:n], out[n : 2 * n], out[2 * n :])
 
