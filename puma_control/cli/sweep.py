@@ -7,6 +7,7 @@ Examples::
     puma-control sweep computed-torque --random mass_spread=uniform:0:0.3 --samples 100 --seed 1
     puma-control sweep computed-torque --grid kp=100,400 --local-cluster 2
     puma-control sweep computed-torque --grid kp=100,400 --scheduler tcp://10.0.0.5:8786
+    puma-control sweep claims-monte-carlo --samples 200 --seed 0      # 200 seeded plants
 
 Running the same command again resumes from ``OUT/TARGET.checkpoint.jsonl``: finished points
 are read back, not recomputed.
@@ -80,13 +81,13 @@ def _design(args: argparse.Namespace, target):
                 dist = Choice(tuple(target.convert(name, option) for option in dist.options))
             distributions[name] = dist
         return RandomDesign(distributions, args.samples, seed=args.seed, fixed=fixed_values)
+    if not args.grid:  # only --set (and --samples): seeded repetitions, a Monte Carlo
+        return RandomDesign({}, args.samples, seed=args.seed, fixed=fixed_values)
     axes = {}
     for text in args.grid:
         name, rest = _split("--grid", text)
         axes[name] = _grid_values(target, name, rest)
     axes.update({name: [value] for name, value in fixed_values.items() if name not in axes})
-    if not axes:
-        raise InvalidInputError("give at least one --grid NAME=VALUES, or --random NAME=DIST with --samples N")
     return Grid(axes, seed=args.seed)
 
 
@@ -147,6 +148,10 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         for stem, own in target.figures(table).items():
             own.savefig(out / f"{stem}.png", dpi=110)
             print(f"wrote {out / f'{stem}.png'}")
+    if target.report is not None and table.count("ok"):
+        text = target.report(table)
+        (out / f"{target.name}.md").write_text(text + "\n")
+        print(text)
     return 0
 
 

@@ -29,6 +29,8 @@ class SweepTarget:
         default_metric: The metric a figure shows unless told otherwise.
         figures: ``figures(table) -> {file stem: Figure}``: the target's own figures of a
             finished table (beside the generic one), or None.
+        report: ``report(table) -> str``: a Markdown summary of a finished table (printed
+            and written beside it), or None.
     """
 
     name: str
@@ -37,6 +39,7 @@ class SweepTarget:
     defaults: Mapping[str, Any]
     default_metric: str
     figures: Callable[[SweepTable], dict[str, Figure]] | None = None
+    report: Callable[[SweepTable], str] | None = None
 
     def convert(self, name: str, text: str) -> Any:
         """A command-line value of parameter ``name`` in the parameter's type.
@@ -59,7 +62,13 @@ class SweepTarget:
 
 
 def _targets() -> dict[str, SweepTarget]:
-    from puma_control.report.studies import adaptive_rate_map, hybrid_kdf_map, impedance_map, tracking_sweep
+    from puma_control.report.studies import (
+        adaptive_rate_map,
+        claims_monte_carlo,
+        hybrid_kdf_map,
+        impedance_map,
+        tracking_sweep,
+    )
 
     found = [
         SweepTarget(
@@ -92,6 +101,15 @@ def _targets() -> dict[str, SweepTarget]:
             impedance_map.DEFAULTS,
             "overshoot_simulated_percent",
             impedance_map.map_figures,
+        ),
+        SweepTarget(
+            "claims-monte-carlo",
+            "the model-mismatch claims (C02, C19, C23, C33) on a plant drawn around the true PUMA: holds or not",
+            claims_monte_carlo.mismatch_claims_point,
+            claims_monte_carlo.DEFAULTS,
+            "C19_displacement_mm",
+            claims_monte_carlo.monte_carlo_figures,
+            claims_monte_carlo.monte_carlo_summary,
         ),
     ]
     return {target.name: target for target in found}
