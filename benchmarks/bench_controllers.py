@@ -1,13 +1,19 @@
-"""Time controller steps and simulation throughput, through the public API only.
+"""Time controller updates and simulation throughput, through the public API only.
 
-Absolute times on shared machines are noisy, so every figure is also reported as a ratio to
-one Pinocchio RNEA call on the same model, measured in the same run.
+Absolute times on shared machines are noisy, so every update is reported as ratios measured
+in the same run: to one Pinocchio RNEA call on the same model (``x RNEA``), and to a
+hand-written minimal numpy + Pinocchio version of the same law (``x minimal``,
+``benchmarks/minimal_laws.py``). The timings of a round are interleaved (each batch times
+every contender once), so a slow spell of a shared machine hits them all.
 
     python benchmarks/bench_controllers.py            # all controllers, table on stdout
     python benchmarks/bench_controllers.py --json out.json
 
 Each timing takes ``--repeats`` batches of ``--calls`` calls after a warm-up and reports the
 median and the 90th percentile of the per-call time.
+
+The issue's goals: computed torque <= 5x RNEA, robust with state-varying F <= 15x, adaptive
+<= 20x, every task-space controller <= 20x, and every update <= 1.5x its minimal version.
 """
 
 from __future__ import annotations
@@ -18,6 +24,7 @@ import json
 import time
 from collections.abc import Callable
 
+import minimal_laws
 import numpy as np
 import pinocchio as pin
 
@@ -39,15 +46,45 @@ from puma_control.trajectories import Constant
 
 def per_call_times(function: Callable[[], object], calls: int, repeats: int) -> np.ndarray:
     """Per-call wall time of ``function`` in [s], one value per batch of ``calls`` calls."""
-    for _ in range(max(10, calls // 10)):  # warm-up
-        function()
-    batches = []
-    for _ in range(repeats):
-        started = time.perf_counter()
-        for _ in range(calls):
+    return interleaved_times({"only": function}, calls, repeats)["only"]
+
+
+def interleaved_times(functions: dict[str, Callable[[], object]], calls: int, repeats: int) -> dict[str, np.ndarray]:
+    """Per-call wall time of each function in [s], one value per batch; every batch round
+    times each function once, in turn."""
+    for function in functions.values():  # warm-up
+        for _ in range(max(10, calls // 10)):
             function()
-        batches.append((time.perf_counter() - started) / calls)
-    return np.array(batches)
+    batches: dict[str, list[float]] = {name: [] for name in functions}
+    for _ in range(repeats):
+        for name, function in functions.items():
+            started = time.perf_counter()
+            for _ in range(calls):
+                function()
+            batches[name].append((time.perf_counter() - started) / calls)
+    return {name: np.array(values) for name, values in batches.items()}
+
+
+def minimal_factories(model, reference, controllers):
+    """The hand-written minimal law of each controller, name -> ``update(t, q, v, force)``."""
+    push = np.array([-1.0, 0.0, 0.0])
+    hybrid = controllers["hybrid_force"]
+    base = controllers["sliding_adaptive (base parameters)"].base.independent
+    hold = controllers["impedance"].reference
+    return {
+        "computed_torque": minimal_laws.computed_torque(model, reference),
+        "sliding_adaptive (30 parameters)": minimal_laws.sliding_adaptive(model, reference),
+        "sliding_adaptive (base parameters)": minimal_laws.sliding_adaptive(model, reference, columns=base),
+        "sliding_robust (constant F)": minimal_laws.sliding_robust(model, reference, np.array([80.0, 75.0, 350.0])),
+        "sliding_robust (state-varying F)": minimal_laws.sliding_robust(
+            model, reference, None, d_max=np.full(3, 200.0)
+        ),
+        "impedance": minimal_laws.impedance(model, hold, [100.0, 1000.0, 1000.0], [50.0] * 3),
+        "parallel_force": minimal_laws.parallel_force(model, hold, 25.0 * push, 20.0, 50.0, 500.0, 20.0, 95.0),
+        "hybrid_force": minimal_laws.hybrid_force(
+            model, hold, 25.0 * push, hybrid.omega_p, hybrid.omega_f, 500.0, 50.0, 30.0, 100.0
+        ),
+    }
 
 
 def task_space_factories(model, q):
@@ -115,21 +152,25 @@ def main() -> None:
     q, v, a = rng.uniform(-1, 1, (3, model.nv))
     q = q + reference.evaluate(0.0).position
     pin_model, pin_data = model.pinocchio_model, model.pinocchio_model.createData()
-    rnea = per_call_times(lambda: pin.rnea(pin_model, pin_data, q, v, a), args.calls, args.repeats)
-    rnea_median = float(np.median(rnea))
-    rows = {"pinocchio_rnea": rnea}
+    rows: dict[str, np.ndarray] = {}
 
-    measurement = Measurement(t=1.0, q=q, v=v, contact_force=np.array([20.0, 0.0, 0.0]))
+    force = np.array([20.0, 0.0, 0.0])
+    measurement = Measurement(t=1.0, q=q, v=v, contact_force=force)
     factories = {**controller_factories(model, reference), **task_space_factories(model, q)}
-    for name, make in factories.items():
-        controller = make()
+    controllers = {name: make() for name, make in factories.items()}
+    minimal = minimal_factories(model, reference, controllers)
+    timed: dict[str, Callable[[], object]] = {"pinocchio_rnea": lambda: pin.rnea(pin_model, pin_data, q, v, a)}
+    for name, controller in controllers.items():
         controller.reset(0.0, measurement)
         # Increasing times that stay on the trajectory for every call (stateful controllers
         # reject going back in time).
-        clock = itertools.count(0.0, reference.t_end / (args.calls * (args.repeats + 2)))
-        rows[f"{name}.update"] = per_call_times(
-            lambda c=controller, k=clock: c.update(next(k), measurement), args.calls, args.repeats
-        )
+        step = reference.t_end / (args.calls * (args.repeats + 2))
+        clock, minimal_clock = itertools.count(0.0, step), itertools.count(0.0, step)
+        timed[f"{name}.update"] = lambda c=controller, k=clock: c.update(next(k), measurement)
+        law = minimal[name]
+        timed[f"{name}.minimal"] = lambda f=law, k=minimal_clock: f(next(k), q, v, force)
+    rows.update(interleaved_times(timed, args.calls, args.repeats))
+    rnea_median = float(np.median(rows["pinocchio_rnea"]))
 
     # Whole closed loop: 1 ms RK4 steps (4 ABA calls each) with computed torque at 1 kHz.
     plant = load_puma("true")
@@ -137,12 +178,17 @@ def main() -> None:
     step_times = per_call_times(simulate, 1, max(3, args.repeats // 2)) / 1000.0
     rows["simulator.step (rk4 + computed_torque)"] = step_times
 
-    print(f"{'what':45s} {'median [us]':>12s} {'p90 [us]':>10s} {'x RNEA':>8s}")
+    print(f"{'what':45s} {'median [us]':>12s} {'p90 [us]':>10s} {'x RNEA':>8s} {'x minimal':>10s}")
     report = {}
     for name, times in rows.items():
         median, p90 = float(np.median(times)), float(np.percentile(times, 90))
-        report[name] = {"median_s": median, "p90_s": p90, "ratio_to_rnea": median / rnea_median}
-        print(f"{name:45s} {median * 1e6:12.2f} {p90 * 1e6:10.2f} {median / rnea_median:8.1f}")
+        entry = {"median_s": median, "p90_s": p90, "ratio_to_rnea": median / rnea_median}
+        minimal_times = rows.get(name.replace(".update", ".minimal")) if name.endswith(".update") else None
+        if minimal_times is not None:
+            entry["ratio_to_minimal"] = median / float(np.median(minimal_times))
+        report[name] = entry
+        to_minimal = f"{entry['ratio_to_minimal']:10.2f}" if "ratio_to_minimal" in entry else " " * 10
+        print(f"{name:45s} {median * 1e6:12.2f} {p90 * 1e6:10.2f} {median / rnea_median:8.1f} {to_minimal}")
     print(f"simulated seconds per wall second: {1e-3 / float(np.median(step_times)):.1f}")
     if args.json:
         with open(args.json, "w") as handle:
