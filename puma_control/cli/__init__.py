@@ -11,6 +11,7 @@ Sub-commands:
     reproduce  every study of the source report, its figures and the claims table
     sweep      a target over a grid or seeded random samples of its parameters (pool or Dask)
     replay     the 3-D animation of a saved result
+    arms       the any-arm studies on catalogue arms or URDF files: the README's robot x controller table
 """
 
 from __future__ import annotations
@@ -19,10 +20,10 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from puma_control.cli import info, replay, reproduce, studies, sweep, urdf
+from puma_control.cli import arms, info, replay, reproduce, studies, sweep, urdf
 from puma_control.errors import PumaControlError
 
-COMMANDS = (info, urdf, studies, reproduce, sweep, replay)
+COMMANDS = (info, urdf, studies, reproduce, sweep, replay, arms)
 """The modules whose ``register`` adds a sub-command, in the order ``--help`` lists them."""
 
 

@@ -34,6 +34,7 @@ the reference.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -231,7 +232,7 @@ def sliding_adaptive_gains(
     lam: float = 10.0,
     adaptation_gain: float = 1000.0,
     duration: float | None = None,
-) -> dict[str, object]:
+) -> dict[str, Any]:
     """Keyword arguments ``k``, ``lam`` and ``adaptation_gain`` of
     :class:`~puma_control.controllers.sliding_adaptive.SlidingAdaptive` that are stable at
     the control rate on this arm.

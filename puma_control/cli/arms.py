@@ -1,0 +1,64 @@
+"""``puma-control arms``: the any-arm studies on catalogue arms or URDF files, and the
+README's robot x controller table."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+
+def _cmd_arms(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from puma_control.report.arm_table import STUDIES, arm_table, check_arm_for_study, markdown_table
+    from puma_control.robots.catalogue import ARMS, load_arm
+
+    robots = args.robot or list(ARMS)
+    studies = args.study or list(STUDIES)
+    for robot in robots:  # bad names, files and arms fail here, before any run
+        model = load_arm(robot)
+        for study in studies:
+            check_arm_for_study(model, study)
+    bar = tqdm(total=len(robots) * len(studies), disable=args.quiet, unit="run")
+
+    def progress(robot: str, study: str) -> None:
+        bar.set_description(f"{robot} {study}")
+        bar.update(1)
+
+    table = arm_table(robots, studies, quick=args.quick, progress=progress)
+    bar.close()
+    text = markdown_table(table)
+    print(text)
+    if args.json:
+        Path(args.json).write_text(json.dumps(table, indent=1))
+    if args.markdown:
+        Path(args.markdown).write_text(text + "\n")
+    return 0
+
+
+def register(sub) -> None:
+    """Add the ``arms`` command to the sub-parsers ``sub``.
+
+    Args:
+        sub: The ``add_subparsers`` object of the main parser.
+    """
+    from puma_control.report.arm_table import STUDIES
+
+    arms = sub.add_parser(
+        "arms",
+        help="run the any-arm studies (transferred gains) on catalogue arms or URDF files; print the table",
+    )
+    arms.add_argument(
+        "--robot",
+        action="append",
+        metavar="NAME|FILE.urdf",
+        help="a catalogue arm (puma560_3dof, puma560_6dof, panda, ur5, ur10, kinova, z1, xarm7) or a URDF file; "
+        "repeat for several (default: the whole catalogue)",
+    )
+    arms.add_argument("--study", action="append", choices=STUDIES, help="repeat for several (default: all)")
+    arms.add_argument("--quick", action="store_true", help="shorter runs (1-2 s)")
+    arms.add_argument("--json", metavar="FILE", help="also write the metrics as JSON")
+    arms.add_argument("--markdown", metavar="FILE", help="also write the table as Markdown")
+    arms.add_argument("--quiet", action="store_true", help="no progress bar")
+    arms.set_defaults(handler=_cmd_arms)
