@@ -129,13 +129,18 @@ def test_stacked_regressor_matches_inverse_dynamics(plant, base):
     np.testing.assert_allclose(stacked @ base.from_standard(plant.parameters()), torques, atol=1e-10)
 
 
-def test_identification_study_computation_quick():
-    from puma_control.report.studies.identification_run import identification_figures, identification_run
+def test_identify_command_writes_numbers_and_figures(tmp_path, capsys):
+    import json
 
-    outcome = identification_run(quick=True)
-    assert outcome.errors["noise_free_ols"] < NOISE_FREE_TOLERANCE
-    assert outcome.errors["noise_free_wls"] < NOISE_FREE_TOLERANCE
-    assert outcome.errors["noisy_wls_all"] < outcome.errors["noisy_wls_quarter"]
+    from puma_control.cli import main
+
+    assert main(["identify", "--quick", "--out", str(tmp_path)]) == 0
+    numbers = json.loads((tmp_path / "identification.json").read_text())
+    assert numbers["relative_errors"]["noise_free_ols"] < NOISE_FREE_TOLERANCE
+    assert numbers["relative_errors"]["noise_free_wls"] < NOISE_FREE_TOLERANCE
+    assert numbers["relative_errors"]["noisy_wls_all"] < numbers["relative_errors"]["noisy_wls_quarter"]
     # The report's path was not designed to excite the dynamics: far worse conditioned.
-    assert outcome.excitation.condition_number < 0.1 * outcome.condition_number_report_path
-    assert set(identification_figures(outcome)) == {"identification_exciting_trajectory", "identification_estimate"}
+    assert numbers["condition_number_optimised"] < 0.1 * numbers["condition_number_report_path"]
+    assert (tmp_path / "identification_exciting_trajectory.png").is_file()
+    assert (tmp_path / "identification_estimate.png").is_file() and (tmp_path / "identification_run.npz").is_file()
+    assert "condition number" in capsys.readouterr().out

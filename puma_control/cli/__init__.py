@@ -10,6 +10,7 @@ Sub-commands:
     run        run studies, save their results and metrics (and figures with --plot)
     reproduce  every study of the source report, its figures and the claims table
     sweep      a target over a grid or seeded random samples of its parameters (pool or Dask)
+    identify   exciting trajectory and least-squares base parameters of the PUMA, errors vs the true plant
     replay     the 3-D animation of a saved result
     arms       the any-arm studies on catalogue arms or URDF files: the README's robot x controller table
 """
@@ -20,10 +21,10 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from puma_control.cli import arms, info, replay, reproduce, studies, sweep, urdf
+from puma_control.cli import arms, identify, info, replay, reproduce, studies, sweep, urdf
 from puma_control.errors import PumaControlError
 
-COMMANDS = (info, urdf, studies, reproduce, sweep, replay, arms)
+COMMANDS = (info, urdf, studies, reproduce, sweep, identify, replay, arms)
 """The modules whose ``register`` adds a sub-command, in the order ``--help`` lists them."""
 
 
