@@ -18,6 +18,14 @@ from puma_control.errors import InvalidInputError, PumaControlError
 _FLOAT64 = np.dtype(np.float64)
 
 
+def _real_array(value: object, name: str, *, copy: bool = False) -> np.ndarray:
+    """``value`` as a float64 array. Raises TypeError for complex input (numpy would drop the
+    imaginary part with only a warning) and numpy's TypeError or ValueError for non-numbers."""
+    if np.iscomplexobj(value):  # type: ignore[arg-type]
+        raise TypeError(f"{name} has complex values, which are not accepted; pass the real part explicitly")
+    return np.array(value, dtype=np.float64) if copy else np.asarray(value, dtype=np.float64)
+
+
 def as_vector(value: object, size: int, name: str) -> np.ndarray:
     """Return ``value`` as a finite float64 vector of shape ``(size,)``.
 
@@ -37,7 +45,7 @@ def as_vector(value: object, size: int, name: str) -> np.ndarray:
         array = value
     else:
         try:
-            array = np.asarray(value, dtype=np.float64)
+            array = _real_array(value, name)
         except (TypeError, ValueError) as exc:
             raise InvalidInputError(f"{name} must be a numeric array of shape ({size},): {exc}") from None
     if array.shape != (size,):
@@ -78,7 +86,7 @@ def as_broadcast_vector(
             entry below (or at, with ``strict``) ``minimum``.
     """
     try:
-        array = np.array(value, dtype=np.float64)
+        array = _real_array(value, name, copy=True)
     except (TypeError, ValueError) as exc:
         raise error(f"{name} must be numeric: {exc}") from None
     if array.ndim == 0:
@@ -107,7 +115,7 @@ def as_matrix(value: object, shape: tuple[int, int], name: str) -> np.ndarray:
         InvalidInputError: Wrong shape, not numeric, or containing NaN or inf.
     """
     try:
-        array = np.asarray(value, dtype=np.float64)
+        array = _real_array(value, name)
     except (TypeError, ValueError) as exc:
         raise InvalidInputError(f"{name} must be a numeric array of shape {shape}: {exc}") from None
     if array.shape != shape:

@@ -42,7 +42,7 @@ def test_unknown_variant_and_wrist_mode():
     with pytest.raises(UnknownNameError, match="wrist mode"):
         load_puma("true", "loose")
     with pytest.raises(UnknownNameError, match="joint 'joint9'"):
-        PinocchioModel.from_urdf(puma_urdf_path("true"), locked_joints={"joint9": 0.0}, validate=False)
+        PinocchioModel.from_urdf(puma_urdf_path("true"), locked_joints={"joint9": 0.0})
 
 
 @pytest.mark.parametrize("bad", [np.zeros(6), np.zeros((3, 1)), [0.0, 0.0], "abc"])

@@ -25,7 +25,7 @@ import pytest
 
 from puma_control.errors import PumaControlError
 
-CATEGORIES = ("urdf",)
+CATEGORIES = ("urdf", "model", "controllers", "simulator", "results", "cli", "viewer")
 """The categories, in the order of the table; each has a module ``test_hardening_<name>.py``."""
 
 GUARD_SECONDS = 20
@@ -166,7 +166,9 @@ def render_catalogue() -> str:
         "`PYTHONPATH=. python tests/test_hardening_catalogue.py`.",
         "",
         "Limits: a URDF file has at most 10 MB, 1000 links and 1000 joints, and 100 000 XML",
-        "elements (`puma_control.model.urdf_checks`).",
+        "elements (`puma_control.model.urdf_checks`); a saved result expands to at most 256 MiB",
+        "(`SimulationResult.load(path, max_bytes=...)`); a simulation records at most 10 million",
+        "rows (`puma_control.simulation.run_checks`).",
         "",
         "Inertias that break the triangle inequality, and rotational inertia on a massless link,",
         "are errors by default; `PinocchioModel.from_urdf(..., strict_inertia=False)` turns them",
@@ -184,7 +186,7 @@ def render_catalogue() -> str:
             number += 1
             gets = (
                 f"exit code 2, `{_escape(case.fragment)}`"
-                if case.expected is CommandFailed
+                if case.expected.__name__ == CommandFailed.__name__  # also when run as a script
                 else f"`{case.expected.__name__}`: `{_escape(case.fragment)}`"
             )
             lines.append(f"| {number} | {_escape(case.bad_input)} | {gets} |")
@@ -194,6 +196,12 @@ def render_catalogue() -> str:
 
 def test_the_catalogue_in_the_docs_matches_the_cases():
     assert DOC.read_text() == render_catalogue(), "docs/bad_input.md is stale: run tests/test_hardening_catalogue.py"
+
+
+def test_the_catalogue_has_at_least_150_cases_in_every_category():
+    cases = all_cases()
+    assert sum(len(rows) for rows in cases.values()) >= 150
+    assert all(cases.values())
 
 
 def test_every_bad_input_is_described_once():

@@ -149,7 +149,6 @@ def test_committed_urdf_is_what_the_generator_writes(variant):
 
 
 @pytest.mark.parametrize("variant", ["true", "planar"])
-@pytest.mark.filterwarnings("ignore::puma_control.errors.PhysicalConsistencyWarning")
 def test_urdf_validates_with_yourdfpy(variant):
     assert check_urdf_file(puma_urdf_path(variant)) == puma_urdf_path(variant)  # strict: physical inertias
 

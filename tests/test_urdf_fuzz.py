@@ -135,7 +135,7 @@ def test_mutated_puma_files_load_or_raise_the_package_error(tmp_path):
 
 
 def test_the_unmutated_file_loads():
-    assert load_outcome(puma_urdf_path("true"), strict_inertia=False) == "loaded"
+    assert load_outcome(puma_urdf_path("true"), strict_inertia=True) == "loaded"
 
 
 if __name__ == "__main__":

@@ -83,7 +83,12 @@ def gain_matrix(
         GainError: Wrong shape, not finite, not symmetric, or not (semi-)definite.
     """
     if np.asarray(value, dtype=object).ndim == 2:
-        array = np.asarray(value, dtype=np.float64)
+        try:
+            array = np.asarray(value, dtype=np.float64) if not np.iscomplexobj(value) else None  # type: ignore[arg-type]
+        except (TypeError, ValueError):
+            array = None
+        if array is None:
+            raise GainError(f"{name} must be a matrix of real numbers, got {value!r}")
         if array.shape != (size, size):
             raise GainError(
                 f"{name} must be a scalar, a vector of {size} or a {size}x{size} matrix, got shape {array.shape}"

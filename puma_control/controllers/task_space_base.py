@@ -94,14 +94,22 @@ def force_reference(desired_force: ProfileLike, direction: object = None) -> Cal
 
 def measured_contact_force(measurement: Measurement, controller: str) -> np.ndarray:
     """The force sensor's reading (the force the tool applies to the environment, world axes,
-    [N], (3,)); raises InvalidInputError naming ``controller`` if the setup has no sensor."""
+    [N], (3,)), checked finite.
+
+    Args:
+        measurement: The controller's measurement.
+        controller: The controller's name, for the message.
+
+    Raises:
+        InvalidInputError: No sensor in the setup, or a reading of the wrong shape, NaN or inf.
+    """
     force = measurement.contact_force
     if force is None:
         raise InvalidInputError(
             f"{controller} needs the measured contact force (Measurement.contact_force); "
             "simulate it with an environment (Simulator(..., environment=[wall]))"
         )
-    return force
+    return as_vector(force, 3, "measurement.contact_force")
 
 
 class TaskState:
@@ -158,6 +166,7 @@ class TaskSpaceBase:
         q = as_vector(q, self.model.nq, "measurement.q")
         v = as_vector(v, self.model.nv, "measurement.v")
         model = self._model
+        q, v = as_vector(q, model.nq, "measurement.q"), as_vector(v, model.nv, "measurement.v")
         dynamics = task_space_dynamics(
             model, q, v, self.frame, singular_threshold=self.singular_threshold, damping=self.singular_damping
         )

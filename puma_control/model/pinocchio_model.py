@@ -22,7 +22,7 @@ import pinocchio as pin
 
 from puma_control.errors import InvalidInputError, URDFError, unknown_name
 from puma_control.model.protocol import FrameDynamicsTerms
-from puma_control.model.urdf_inertia import check_mass_matrix
+from puma_control.model.urdf_inertia import check_mass_matrix, warn_impossible_inertias
 from puma_control.model.urdf_io import check_urdf_file, write_model_urdf
 from puma_control.validation import as_finite_scalar, as_matrix, as_positive_scalar, as_vector
 
@@ -98,6 +98,8 @@ class PinocchioModel:
         check_inputs: bool = True,
     ) -> None:
         _check_one_dof_joints(model)
+        if model.nv == 0:
+            raise InvalidInputError(f"model {model.name!r} has no moving joint; an arm needs at least one")
         self._model = model
         self._data = model.createData()
         self.name = name or model.name
@@ -439,13 +441,27 @@ class PinocchioModel:
         """A copy with other inertial parameters (same order as :meth:`parameters`).
 
         The parameters are not checked for physical consistency, so that adaptive estimates
-        can be turned into models (the PUMA table itself breaks the triangle inequality of
-        link 3's inertia).
+        can be turned into models; a negative mass or rotational inertia gives a
+        :class:`~puma_control.errors.PhysicalConsistencyWarning` (the model's dynamics are then
+        not those of any rigid body).
+
+        Args:
+            parameters: 10 per body ``(m, m c, I about the joint frame)``, shape (10 nbodies,).
+
+        Raises:
+            InvalidInputError: Wrong length, NaN or inf, or a massless body whose rotational
+                inertia Pinocchio refuses.
         """
         params = as_vector(parameters, 10 * (self._model.njoints - 1), "parameters")
         model = pin.Model(self._model)
         for body in range(1, model.njoints):
-            model.inertias[body] = _inertia_from_parameters(params[10 * (body - 1) : 10 * body])
+            try:
+                model.inertias[body] = _inertia_from_parameters(params[10 * (body - 1) : 10 * body])
+            except RuntimeError as exc:  # Pinocchio refuses a non-positive rotational inertia
+                raise InvalidInputError(
+                    f"parameters of body {body} ({model.names[body]!r}) do not make an inertia: {exc}"
+                ) from exc
+        warn_impossible_inertias(model)
         return self._derived(model, parameters_changed=True)
 
     def with_payload(
@@ -471,7 +487,13 @@ class PinocchioModel:
         model = pin.Model(self._model)
         placement = model.frames[frame_id].placement  # frame -> parent joint
         parent = model.frames[frame_id].parentJoint
-        model.inertias[parent] = model.inertias[parent] + placement.act(pin.Inertia(mass, com, inertia))
+        try:
+            added = pin.Inertia(mass, com, inertia)
+        except RuntimeError as exc:  # Pinocchio refuses non-symmetric and non-positive inertias
+            raise InvalidInputError(
+                f"payload inertia must be symmetric positive semi-definite in [kg m^2] ({exc}), got {inertia.tolist()}"
+            ) from exc
+        model.inertias[parent] = model.inertias[parent] + placement.act(added)
         payload = {"mass": mass, "com": com.tolist(), "inertia": inertia.tolist(), "frame": model.frames[frame_id].name}
         return self._derived(model, payload=payload)
 
@@ -503,6 +525,8 @@ class PinocchioModel:
         fraction = as_positive_scalar(fraction, "fraction", allow_zero=True)
         if fraction >= 1:
             raise InvalidInputError(f"fraction must be < 1 so that masses stay positive, got {fraction}")
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise InvalidInputError(f"seed must be an integer >= 0, got {seed!r}")
         rng = np.random.default_rng(seed)
         factors = rng.uniform(1 - fraction, 1 + fraction, size=(self._model.njoints - 1, 2))
         model = pin.Model(self._model)

@@ -19,6 +19,7 @@ from pathlib import Path
 from lxml import etree
 
 from puma_control.errors import URDFError, URDFFileNotFoundError
+from puma_control.model.urdf_elements import Inertial, check_link, check_materials, number, origin, required, vector
 
 MAX_URDF_BYTES = 10_000_000
 """Largest URDF file accepted, in [bytes] (10 MB)."""
@@ -33,22 +34,6 @@ JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "plan
 """The joint types of the URDF specification."""
 
 _MOVING_WITH_LIMITS = ("revolute", "prismatic")
-_SHAPES = ("box", "cylinder", "sphere", "mesh")
-
-
-@dataclass
-class Inertial:
-    """The ``<inertial>`` of one link as read from the file.
-
-    Attributes:
-        link: Name of the link.
-        mass: Mass, in [kg].
-        inertia: ``(ixx, ixy, ixz, iyy, iyz, izz)`` about the centre of mass, in [kg m^2].
-    """
-
-    link: str
-    mass: float
-    inertia: tuple[float, ...]
 
 
 @dataclass
@@ -134,8 +119,8 @@ def check_urdf_structure(file: Path, root: etree._Element) -> URDFSummary:
 
     if root.tag != "robot":
         raise fail(f"the root element is <{root.tag}>, expected <robot>")
-    summary = URDFSummary(robot=_required(root, "name", "<robot>", fail))
-    materials = _check_materials(root, fail)
+    summary = URDFSummary(robot=required(root, "name", "<robot>", fail))
+    materials = check_materials(root, fail)
     links = [child for child in root if child.tag == "link"]
     joints = [child for child in root if child.tag == "joint"]
     if not links:
@@ -143,110 +128,32 @@ def check_urdf_structure(file: Path, root: etree._Element) -> URDFSummary:
     if len(links) > MAX_URDF_LINKS or len(joints) > MAX_URDF_LINKS:
         raise fail(f"it has {len(links)} links and {len(joints)} joints, more than the limit of {MAX_URDF_LINKS}")
     for link in links:
-        name = _required(link, "name", "a <link>", fail)
+        name = required(link, "name", "a <link>", fail)
         if name in summary.links:
             raise fail(f"two links are named {name!r}; link names must be unique")
         summary.links.append(name)
-        _check_link(link, name, summary, materials, fail)
+        check_link(link, name, summary.inertials, materials, fail)
     known_links = set(summary.links)
     for joint in joints:
-        name = _required(joint, "name", "a <joint>", fail)
+        name = required(joint, "name", "a <joint>", fail)
         if name in summary.joints:
             raise fail(f"two joints are named {name!r}; joint names must be unique")
         summary.joints[name] = _check_joint(joint, name, known_links, fail)
     for joint in joints:
         mimic = joint.find("mimic")
         if mimic is not None:
-            target = _required(mimic, "joint", f"joint {joint.get('name')!r}: <mimic>", fail)
+            target = required(mimic, "joint", f"joint {joint.get('name')!r}: <mimic>", fail)
             if target not in summary.joints:
                 raise fail(f"joint {joint.get('name')!r} mimics joint {target!r}, which does not exist")
             for attribute in ("multiplier", "offset"):
-                _number(mimic, attribute, f"joint {joint.get('name')!r}: <mimic>", fail, default=0.0)
+                number(mimic, attribute, f"joint {joint.get('name')!r}: <mimic>", fail, default=0.0)
     _check_tree(summary, fail)
     return summary
 
 
-def _check_materials(root: etree._Element, fail) -> set[str]:
-    """The names of the top-level materials, each with a valid colour or texture."""
-    names = set()
-    for material in root.findall("material"):
-        name = _required(material, "name", "a top-level <material>", fail)
-        _check_material(material, f"material {name!r}", fail, defined=set(), top_level=True)
-        names.add(name)
-    return names
-
-
-def _check_material(material: etree._Element, where: str, fail, *, defined: set[str], top_level: bool) -> None:
-    color = material.find("color")
-    if color is not None:
-        text = color.get("rgba", "")
-        try:
-            rgba = [float(part) for part in text.split()]
-        except ValueError:
-            rgba = []
-        if len(rgba) != 4 or not all(0.0 <= value <= 1.0 for value in rgba):
-            raise fail(f"{where}: <color rgba={text!r}> must be four numbers in [0, 1]")
-    elif material.find("texture") is None and (top_level or material.get("name") not in defined):
-        raise fail(
-            f"{where} has no <color rgba=...> or <texture> and names no top-level <material>; "
-            "give it a colour or define the material"
-        )
-
-
-def _check_link(link: etree._Element, name: str, summary: URDFSummary, materials: set[str], fail) -> None:
-    where = f"link {name!r}"
-    inertials = link.findall("inertial")
-    if len(inertials) > 1:
-        raise fail(f"{where} has {len(inertials)} <inertial> elements; a link has at most one")
-    if inertials:
-        inertial = inertials[0]
-        _origin(inertial, f"{where}: <inertial>", fail)
-        mass_element = inertial.find("mass")
-        if mass_element is None:
-            raise fail(f"{where}: <inertial> has no <mass value=...>")
-        mass = _number(mass_element, "value", f"{where}: <mass>", fail)
-        inertia_element = inertial.find("inertia")
-        if inertia_element is None:
-            raise fail(f"{where}: <inertial> has no <inertia ixx=... izz=...>")
-        moments = tuple(
-            _number(inertia_element, key, f"{where}: <inertia>", fail)
-            for key in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
-        )
-        summary.inertials.append(Inertial(name, mass, moments))
-    for kind in ("visual", "collision"):
-        for shape in link.findall(kind):
-            _origin(shape, f"{where}: <{kind}>", fail)
-            geometry = shape.find("geometry")
-            if geometry is None:
-                raise fail(f"{where}: <{kind}> has no <geometry>")
-            _check_geometry(geometry, f"{where}: <{kind}>", fail)
-            material = shape.find("material")
-            if kind == "visual" and material is not None:
-                _check_material(material, f"{where}: <visual>: <material>", fail, defined=materials, top_level=False)
-
-
-def _check_geometry(geometry: etree._Element, where: str, fail) -> None:
-    shapes = [child.tag for child in geometry]
-    if len(shapes) != 1 or shapes[0] not in _SHAPES:
-        raise fail(f"{where}: <geometry> must hold one of <{'>, <'.join(_SHAPES)}>, got {shapes}")
-    for box in geometry.findall("box"):
-        sizes = _vector(box, "size", f"{where}: <box>", fail)
-        if min(sizes) < 0:
-            raise fail(f"{where}: <box size> must be >= 0, got {sizes}")
-    for element, keys in (("cylinder", ("radius", "length")), ("sphere", ("radius",))):
-        for shape in geometry.findall(element):
-            for key in keys:
-                if _number(shape, key, f"{where}: <{element}>", fail) < 0:
-                    raise fail(f"{where}: <{element} {key}> must be >= 0")
-    for mesh in geometry.findall("mesh"):
-        _required(mesh, "filename", f"{where}: <mesh>", fail)
-        if mesh.get("scale") is not None:
-            _vector(mesh, "scale", f"{where}: <mesh>", fail)
-
-
 def _check_joint(joint: etree._Element, name: str, known_links: set[str], fail) -> tuple[str, str, str]:
     where = f"joint {name!r}"
-    kind = _required(joint, "type", where, fail)
+    kind = required(joint, "type", where, fail)
     if kind not in JOINT_TYPES:
         raise fail(f"{where} has type {kind!r}, which is not a URDF joint type ({', '.join(JOINT_TYPES)})")
     ends = []
@@ -254,15 +161,15 @@ def _check_joint(joint: etree._Element, name: str, known_links: set[str], fail) 
         element = joint.find(end)
         if element is None:
             raise fail(f"{where} has no <{end} link=...>")
-        link = _required(element, "link", f"{where}: <{end}>", fail)
+        link = required(element, "link", f"{where}: <{end}>", fail)
         if link not in known_links:
             raise fail(f"{where} names {end} link {link!r}, which is not a <link> of the file")
         ends.append(link)
     if ends[0] == ends[1]:
         raise fail(f"{where} connects link {ends[0]!r} to itself")
-    _origin(joint, where, fail)
+    origin(joint, where, fail)
     if joint.find("axis") is not None and kind in ("revolute", "continuous", "prismatic", "planar"):
-        axis = _vector(joint.find("axis"), "xyz", f"{where}: <axis>", fail)
+        axis = vector(joint.find("axis"), "xyz", f"{where}: <axis>", fail)
         if math.sqrt(sum(x * x for x in axis)) < 1e-9:
             raise fail(f"{where} has a zero <axis xyz>; give the direction of the joint, e.g. '0 0 1'")
     limit = joint.find("limit")
@@ -270,7 +177,7 @@ def _check_joint(joint: etree._Element, name: str, known_links: set[str], fail) 
         raise fail(f"{where} is {kind} and needs <limit effort=... velocity=... lower=... upper=...>")
     if limit is not None:
         values = {
-            key: _number(limit, key, f"{where}: <limit>", fail, default=0.0 if key in ("lower", "upper") else None)
+            key: number(limit, key, f"{where}: <limit>", fail, default=0.0 if key in ("lower", "upper") else None)
             for key in ("lower", "upper", "effort", "velocity")
         }
         if kind in _MOVING_WITH_LIMITS and values["lower"] > values["upper"]:
@@ -281,7 +188,7 @@ def _check_joint(joint: etree._Element, name: str, known_links: set[str], fail) 
     dynamics = joint.find("dynamics")
     if dynamics is not None:
         for key in ("damping", "friction"):
-            if _number(dynamics, key, f"{where}: <dynamics>", fail, default=0.0) < 0:
+            if number(dynamics, key, f"{where}: <dynamics>", fail, default=0.0) < 0:
                 raise fail(f"{where}: <dynamics {key}> must be >= 0")
     return kind, ends[0], ends[1]
 
@@ -315,50 +222,3 @@ def _check_tree(summary: URDFSummary, fail) -> None:
             f"links {', '.join(map(repr, unreached[:10]))} are not connected to the root {roots[0]!r}: "
             "their joints form a cycle"
         )
-
-
-def _required(element: etree._Element, attribute: str, where: str, fail) -> str:
-    value = element.get(attribute)
-    if value is None or not value.strip():
-        raise fail(f"{where} has no {attribute!r} attribute")
-    return value
-
-
-def _number(element: etree._Element, attribute: str, where: str, fail, default: float | None = None) -> float:
-    text = element.get(attribute)
-    if text is None:
-        if default is None:
-            raise fail(f"{where} has no {attribute!r} attribute")
-        return default
-    try:
-        value = float(text)
-    except ValueError:
-        raise fail(f"{where} {attribute}={text!r} is not a number") from None
-    if not math.isfinite(value):
-        raise fail(f"{where} {attribute}={text!r} is not finite; give a finite number")
-    return value
-
-
-def _vector(element: etree._Element, attribute: str, where: str, fail, default: str | None = None) -> list[float]:
-    text = element.get(attribute, default)
-    if text is None:
-        raise fail(f"{where} has no {attribute!r} attribute")
-    parts = text.split()
-    if len(parts) != 3:
-        raise fail(f"{where} {attribute}={text!r} must be three numbers separated by spaces")
-    try:
-        values = [float(part) for part in parts]
-    except ValueError:
-        raise fail(f"{where} {attribute}={text!r} must be three numbers separated by spaces") from None
-    if not all(math.isfinite(value) for value in values):
-        raise fail(f"{where} {attribute}={text!r} has NaN or inf; give finite numbers")
-    return values
-
-
-def _origin(element: etree._Element, where: str, fail) -> None:
-    origins = element.findall("origin")
-    if len(origins) > 1:
-        raise fail(f"{where} has {len(origins)} <origin> elements; give at most one")
-    for origin in origins:
-        _vector(origin, "xyz", f"{where}: <origin>", fail, default="0 0 0")
-        _vector(origin, "rpy", f"{where}: <origin>", fail, default="0 0 0")

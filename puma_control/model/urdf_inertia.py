@@ -5,8 +5,8 @@ Always errors: a negative mass, an inertia that is not positive semi-definite. E
 default, warnings (:class:`~puma_control.errors.PhysicalConsistencyWarning`) with
 ``strict_inertia=False``: principal moments that break the triangle inequality
 ``I1 + I2 >= I3`` (no rigid body has them), and a rotational inertia on a link of zero mass.
-The shipped PUMA 560 table has both (link 3's moments and link 1's massless rotor inertia),
-which is why the option exists.
+The published PUMA 560 table has both (link 3's moments and link 1's massless rotor inertia),
+as do several files of example-robot-data, which is why the option exists.
 """
 
 from __future__ import annotations
@@ -123,8 +123,8 @@ def check_mass_matrix(model, source: object) -> None:  # model: pinocchio.Model
         raise URDFError(
             f"{source} has no moving joint; puma-control needs an arm with at least one revolute or prismatic joint"
         )
-    if model.nq != model.nv:
-        return  # not an arm of 1-DOF joints: PinocchioModel refuses it with the reason
+    if any(model.joints[j].nv != 1 for j in range(1, model.njoints)):
+        return  # a floating, planar or spherical joint: PinocchioModel refuses it with the reason
     data = model.createData()
     mass = pin.crba(model, data, pin.neutral(model))
     mass = np.triu(mass) + np.triu(mass, 1).T
@@ -139,3 +139,21 @@ def check_mass_matrix(model, source: object) -> None:  # model: pinocchio.Model
             f"{values[0]:.3g} kg m^2), mostly along joint {names[joint]!r}: that joint moves no mass or inertia; "
             "give the links after it an <inertial>"
         )
+
+
+def warn_impossible_inertias(model) -> None:  # model: pinocchio.Model
+    """Warn about each body of ``model`` with a negative mass or a rotational inertia (about
+    its COM) that is not positive semi-definite.
+
+    Args:
+        model: The ``pinocchio.Model``.
+    """
+    for body in range(1, model.njoints):
+        inertia = model.inertias[body]
+        errors, _ = inertia_problems(float(inertia.mass), np.array(inertia.inertia))
+        for problem in errors:
+            warnings.warn(
+                f"body {body} ({model.names[body]!r}): {problem}; its dynamics are not those of a rigid body",
+                PhysicalConsistencyWarning,
+                stacklevel=3,
+            )

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from puma_control.errors import InvalidInputError
-from puma_control.validation import as_vector
+from puma_control.validation import as_positive_scalar, as_vector
 
 
 @dataclass(frozen=True)
@@ -96,12 +96,40 @@ class PlantEffects:
     control_delay: int = 0
 
     def checked(self, nv: int) -> PlantEffects:
-        """Validate sizes against a plant with ``nv`` joints; returns self."""
+        """Validate sizes and signs against a plant with ``nv`` joints; returns self.
+
+        Args:
+            nv: The plant's number of joint velocities.
+
+        Raises:
+            InvalidInputError: A wrong size, NaN or inf, a negative torque limit, friction of
+                the wrong sign, a negative or non-finite noise level, a seed that is not an
+                integer >= 0, or a control delay that is not a whole number >= 0.
+        """
         if self.friction is not None:
-            for name in ("viscous", "coulomb_positive", "coulomb_negative"):
-                as_vector(getattr(self.friction, name), nv, f"friction.{name}")
-        if self.torque_limit is not None:
-            as_vector(self.torque_limit, nv, "torque_limit")
+            signs = {"viscous": 1.0, "coulomb_positive": 1.0, "coulomb_negative": -1.0}
+            for name, sign in signs.items():
+                if (sign * as_vector(getattr(self.friction, name), nv, f"friction.{name}") < 0).any():
+                    raise InvalidInputError(f"friction.{name} must be {'>=' if sign > 0 else '<='} 0 at every joint")
+            as_positive_scalar(self.friction.smoothing, "friction.smoothing")
+        if self.torque_limit is not None and (as_vector(self.torque_limit, nv, "torque_limit") < 0).any():
+            raise InvalidInputError(
+                f"torque_limit must be >= 0 at every joint (a symmetric bound |tau| <= limit), got {self.torque_limit}"
+            )
+        if self.noise is not None:
+            for name, size in (("q_std", nv), ("v_std", nv), ("force_std", 1)):
+                raw = getattr(self.noise, name)
+                try:
+                    std = np.broadcast_to(np.asarray(raw, dtype=np.float64), (size,))
+                except (TypeError, ValueError):
+                    raise InvalidInputError(f"noise.{name} must be a number or {size} numbers, got {raw!r}") from None
+                if not np.isfinite(std).all() or (std < 0).any():
+                    raise InvalidInputError(
+                        f"noise.{name} is a standard deviation: it must be finite and >= 0, got {raw}"
+                    )
+            seed = self.noise.seed
+            if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+                raise InvalidInputError(f"noise.seed must be an integer >= 0, got {seed!r}")
         if int(self.control_delay) != self.control_delay or self.control_delay < 0:
             raise InvalidInputError(
                 f"control_delay must be a whole number of control periods >= 0, got {self.control_delay}"

@@ -9,10 +9,10 @@ from typing import Any
 
 import numpy as np
 
-from puma_control.errors import InvalidInputError
+from puma_control.errors import ResultFileError
+from puma_control.simulation.result_file import MAX_RESULT_BYTES, RESULT_FORMAT, ROW_ARRAYS, read_result_file
 
-_ARRAYS = ("t", "q", "v", "tau", "tau_command", "ee_position", "ee_velocity", "external_wrench", "contact_force")
-_FORMAT = "puma-control-result-1"
+_ARRAYS = tuple(ROW_ARRAYS)
 
 
 @dataclass(eq=False)
@@ -73,32 +73,51 @@ class SimulationResult:
         return out
 
     def save(self, path: str | Path) -> Path:
-        """Write to a compressed ``.npz`` (arrays plus the metadata as JSON; no pickle)."""
+        """Write to a compressed ``.npz`` (arrays plus the metadata as JSON; no pickle).
+
+        Args:
+            path: Output file; ``.npz`` is appended when it has another suffix or none.
+
+        Returns:
+            The file written.
+
+        Raises:
+            ResultFileError: The file cannot be written (a folder in the way, no permission).
+        """
         out = Path(path)
         if out.suffix != ".npz":
             out = out.with_suffix(out.suffix + ".npz") if out.suffix else out.with_suffix(".npz")
-        out.parent.mkdir(parents=True, exist_ok=True)
-        header = json.dumps({"format": _FORMAT, "metadata": self.metadata}, default=_json_default)
-        np.savez_compressed(out, __header__=np.array(header), **self.to_dict())
+        header = json.dumps({"format": RESULT_FORMAT, "metadata": self.metadata}, default=_json_default)
+        try:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            arrays: dict[str, Any] = {"__header__": np.array(header), **self.to_dict()}
+            np.savez_compressed(out, **arrays)
+        except OSError as exc:
+            raise ResultFileError(f"cannot write result {out}: {exc.strerror or exc}; choose another path") from exc
         return out
 
     @classmethod
-    def load(cls, path: str | Path) -> SimulationResult:
-        """Read a file written by :meth:`save` (``allow_pickle=False``)."""
-        with np.load(Path(path), allow_pickle=False) as data:
-            if "__header__" not in data.files:
-                raise InvalidInputError(f"{path} is not a puma-control result (no header)")
-            header = json.loads(str(data["__header__"]))
-            if header.get("format") != _FORMAT:
-                raise InvalidInputError(f"{path} has format {header.get('format')!r}, expected {_FORMAT!r}")
-            arrays = {name: data[name] for name in data.files if name != "__header__"}
+    def load(cls, path: str | Path, *, max_bytes: int = MAX_RESULT_BYTES) -> SimulationResult:
+        """Read a file written by :meth:`save`, without pickle, checking what it holds (see
+        :mod:`puma_control.simulation.result_file`).
+
+        Args:
+            path: The ``.npz`` file.
+            max_bytes: Largest accepted decompressed size, in [bytes] (default 256 MiB).
+
+        Raises:
+            ResultFileError: Not a result file, damaged, larger than ``max_bytes`` once
+                decompressed, or with missing, unexpected or inconsistent arrays; the message
+                names the file.
+        """
+        metadata, arrays = read_result_file(path, max_bytes)
         telemetry = {k.split(".", 1)[1]: v for k, v in arrays.items() if k.startswith("telemetry.")}
         environment = {k.split(".", 1)[1]: v for k, v in arrays.items() if k.startswith("environment.")}
         return cls(
             **{name: arrays[name] for name in _ARRAYS},
             telemetry=telemetry,
             environment=environment,
-            metadata=header["metadata"],
+            metadata=metadata,
         )
 
 

@@ -20,7 +20,7 @@ from puma_control.controllers.base import Controller, Measurement
 from puma_control.environment.base import EndEffectorState, Environment, EnvironmentElement
 from puma_control.environment.joint_limits import JointLimits
 from puma_control.environment.penalty import SurfaceProperties
-from puma_control.errors import InvalidInputError, JointLimitError, SimulationDivergedError
+from puma_control.errors import InvalidInputError, JointLimitError, SimulationDivergedError, SimulationFailedError
 from puma_control.model.configuration import integrate
 from puma_control.model.protocol import RobotModel, frame_pose_and_jacobian, without_input_checks
 from puma_control.simulation.integrators import INTEGRATORS, JOINT_STEPPERS
@@ -28,7 +28,8 @@ from puma_control.simulation.plant_effects import PlantEffects
 from puma_control.simulation.progress import ProgressCallback, current_progress
 from puma_control.simulation.recorder import Recorder
 from puma_control.simulation.result import SimulationResult
-from puma_control.validation import as_positive_scalar, as_vector
+from puma_control.simulation.run_checks import check_run_arguments
+from puma_control.validation import as_positive_scalar
 
 
 class Simulator:
@@ -163,18 +164,20 @@ class Simulator:
             The recorded :class:`SimulationResult` (``duration / dt + 1`` rows).
 
         Raises:
+            InvalidInputError: Bad arguments, before anything runs (see
+                :mod:`puma_control.simulation.run_checks`).
             SimulationDivergedError: NaN, inf or a joint speed above ``max_joint_speed``; its
                 ``result`` holds every row computed before the failure.
+            SimulationFailedError: The controller, the environment or the plant raised inside
+                the loop; the original exception is its ``__cause__`` and its ``result`` holds
+                every row recorded before.
         """
         plant, n = self.plant, self.plant.nv
-        duration = as_positive_scalar(duration, "duration")
-        q0 = as_vector(q0, plant.nq, "q0")
-        v0 = np.zeros(n) if v0 is None else as_vector(v0, n, "v0")
+        duration, q0, v0, t0, steps = check_run_arguments(plant, self.dt, duration, q0, v0, t0)
         limits = self.joint_limits
         if limits is not None:
             limits.check_start(q0)
             limits.reset()
-        steps = int(round(duration / self.dt))
         environment = self.environment if self.environment else None
         step = INTEGRATORS[self.integrator]
         joint_step = JOINT_STEPPERS[self.integrator](n, self.dt)
@@ -199,71 +202,77 @@ class Simulator:
         plain = self.effects.friction is None and self._stops is None and self._chart_origin is None
         joint_dynamics = self._plant.forward_dynamics if plain else self._joint_dynamics
 
-        for k in range(steps + 1):
-            t = t0 + k * self.dt
-            q = self._configuration(coordinates)
-            recorder.q[k] = q
-            recorder.v[k] = v
-            contact_force = no_contact
-            if environment is not None:
-                ee, jacobian = self._end_effector(q, v)
-                wrench, contact, environment_rate = environment.evaluate(t, ee, y[2 * n :])
-                self._at_step_start = (y, jacobian, wrench, environment_rate)
-                contact_force = -contact[:3]
-                recorder.interaction(k, ee, wrench, contact_force, environment.log(t, ee, y[2 * n :]))
-            if k % self.control_steps == 0:
-                if noise is None and environment is None:
-                    measurement = Measurement(t, q.copy(), v.copy())
+        t = t0
+        try:
+            for k in range(steps + 1):
+                t = t0 + k * self.dt
+                q = self._configuration(coordinates)
+                recorder.q[k] = q
+                recorder.v[k] = v
+                contact_force = no_contact
+                if environment is not None:
+                    ee, jacobian = self._end_effector(q, v)
+                    wrench, contact, environment_rate = environment.evaluate(t, ee, y[2 * n :])
+                    self._at_step_start = (y, jacobian, wrench, environment_rate)
+                    contact_force = -contact[:3]
+                    recorder.interaction(k, ee, wrench, contact_force, environment.log(t, ee, y[2 * n :]))
+                if k % self.control_steps == 0:
+                    if noise is None and environment is None:
+                        measurement = Measurement(t, q.copy(), v.copy())
+                    else:
+                        measurement = self._measure(t, q, v, contact_force, rng)
+                    if delay:
+                        delayed.append(measurement)
+                        measurement = delayed[0]
+                    if k == 0:
+                        self.controller.reset(t, measurement)
+                    tau_command = update(t, measurement)
+                    if type(tau_command) is not np.ndarray or tau_command.dtype != np.float64:
+                        tau_command = np.asarray(tau_command, dtype=np.float64)
+                    if tau_command.shape != (n,):
+                        raise InvalidInputError(
+                            f"{type(self.controller).__name__}.update returned shape {tau_command.shape}, expected ({n},)"
+                        )
+                    if not math.isfinite(tau_command.dot(tau_command)) and not np.isfinite(tau_command).all():
+                        raise self._diverged(
+                            f"the controller returned a non-finite torque {tau_command} at t = {t:.6g} s", t, recorder
+                        )
+                    self._tau = tau_command if limit is None else np.clip(tau_command, -limit, limit)
+                    recorder.control(k, self._tau, tau_command, telemetry() if telemetry is not None else {})
+                recorder.rows = k + 1
+                if progress is not None and (k % report_every == 0 or k == steps):
+                    progress(k * self.dt, duration)
+                if k == steps:
+                    break
+                if environment is None:
+                    coordinates, v = joint_step(joint_dynamics, coordinates, v, self._tau)
+                    state_square = coordinates.dot(coordinates)
                 else:
-                    measurement = self._measure(t, q, v, contact_force, rng)
-                if delay:
-                    delayed.append(measurement)
-                    measurement = delayed[0]
-                if k == 0:
-                    self.controller.reset(t, measurement)
-                tau_command = update(t, measurement)
-                if type(tau_command) is not np.ndarray or tau_command.dtype != np.float64:
-                    tau_command = np.asarray(tau_command, dtype=np.float64)
-                if tau_command.shape != (n,):
-                    raise InvalidInputError(
-                        f"{type(self.controller).__name__}.update returned shape {tau_command.shape}, expected ({n},)"
-                    )
-                if not math.isfinite(tau_command.dot(tau_command)) and not np.isfinite(tau_command).all():
-                    raise self._diverged(
-                        f"the controller returned a non-finite torque {tau_command} at t = {t:.6g} s", t, recorder
-                    )
-                self._tau = tau_command if limit is None else np.clip(tau_command, -limit, limit)
-                recorder.control(k, self._tau, tau_command, telemetry() if telemetry is not None else {})
-            recorder.rows = k + 1
-            if progress is not None and (k % report_every == 0 or k == steps):
-                progress(k * self.dt, duration)
-            if k == steps:
-                break
-            if environment is None:
-                coordinates, v = joint_step(joint_dynamics, coordinates, v, self._tau)
-                state_square = coordinates.dot(coordinates)
-            else:
-                y = step(self._derivative, t, y, self.dt, n)
-                coordinates, v = y[:n], y[n : 2 * n]
-                state_square = y.dot(y)
-            if not (v.dot(v) <= speed_squared and math.isfinite(state_square)):  # quick and conservative
-                state = y if environment is not None else np.concatenate((coordinates, v))
-                if not np.isfinite(state).all() or np.abs(v).max() > self.max_joint_speed:
-                    raise self._diverged(
-                        f"simulation diverged at t = {t + self.dt:.6g} s: q = {coordinates}, v = {v} (non-finite "
-                        f"or a joint speed above {self.max_joint_speed:g} rad/s); lower the gains or the step",
-                        t + self.dt,
-                        recorder,
-                    )
-            if limits is not None:
-                outside = limits.check(t + self.dt, self._configuration(coordinates))
-                if outside is not None and limits.mode == "error":
-                    raise JointLimitError(
-                        f"a joint left its position limits at {outside}; choose joint_limits='warn' or 'spring' "
-                        "to go on, or keep the motion inside the limits",
-                        time=t + self.dt,
-                        result=self._partial(recorder, "left joint limits", t + self.dt),
-                    )
+                    y = step(self._derivative, t, y, self.dt, n)
+                    coordinates, v = y[:n], y[n : 2 * n]
+                    state_square = y.dot(y)
+                if not (v.dot(v) <= speed_squared and math.isfinite(state_square)):  # quick and conservative
+                    state = y if environment is not None else np.concatenate((coordinates, v))
+                    if not np.isfinite(state).all() or np.abs(v).max() > self.max_joint_speed:
+                        raise self._diverged(
+                            f"simulation diverged at t = {t + self.dt:.6g} s: q = {coordinates}, v = {v} (non-finite "
+                            f"or a joint speed above {self.max_joint_speed:g} rad/s); lower the gains or the step",
+                            t + self.dt,
+                            recorder,
+                        )
+                if limits is not None:
+                    outside = limits.check(t + self.dt, self._configuration(coordinates))
+                    if outside is not None and limits.mode == "error":
+                        raise JointLimitError(
+                            f"a joint left its position limits at {outside}; choose joint_limits='warn' or 'spring' "
+                            "to go on, or keep the motion inside the limits",
+                            time=t + self.dt,
+                            result=self._partial(recorder, "left joint limits", t + self.dt),
+                        )
+        except SimulationFailedError:
+            raise
+        except Exception as exc:  # the controller, the environment or the plant raised
+            raise self._failed(exc, t, recorder) from exc
         wall_time = time.perf_counter() - started
         return recorder.result(self._metadata("completed", wall_time), None if environment else self._plant)
 
@@ -282,6 +291,15 @@ class Simulator:
         """The rows computed before a failure at ``t`` [s]."""
         plant = None if self.environment else self._plant
         return recorder.result(self._metadata(status, float("nan"), t), plant)
+
+    def _failed(self, exc: Exception, t: float, recorder: Recorder) -> SimulationFailedError:
+        """The error for an exception raised inside the loop at time ``t`` [s], with the rows so far."""
+        return SimulationFailedError(
+            f"the run stopped at t = {t:.6g} s: {type(exc).__name__}: {exc} (the error's result holds the "
+            f"{recorder.rows} rows recorded before)",
+            time=t,
+            result=self._partial(recorder, "failed", t),
+        )
 
     def _diverged(self, message: str, t: float, recorder: Recorder) -> SimulationDivergedError:
         return SimulationDivergedError(message, time=t, result=self._partial(recorder, "diverged", t))

@@ -1,0 +1,63 @@
+"""Catalogue: bad command lines. Each prints one line ``puma-control: error: ...`` (or
+argparse's usage line) and exits with code 2, before any simulation runs."""
+
+from __future__ import annotations
+
+from unittest import mock
+
+import pytest
+from test_hardening_catalogue import Case, CommandFailed, case_ids, check_case, run_cli
+
+
+def cli(*args: str):
+    """An action that runs ``puma-control ARGS``; ``{tmp}`` in an argument is the temporary folder."""
+    return lambda tmp_path: run_cli(*(arg.replace("{tmp}", str(tmp_path)) for arg in args))
+
+
+def out_is_a_file(tmp_path):
+    (tmp_path / "results").write_text("not a folder")
+    run_cli("run", "ct-matched", "--quick", "--out", str(tmp_path / "results"))
+
+
+def out_under_a_file(tmp_path):
+    (tmp_path / "taken").write_text("not a folder")
+    run_cli("run", "ct-matched", "--quick", "--out", str(tmp_path / "taken" / "results"))
+
+
+def out_read_only(tmp_path):
+    with mock.patch(
+        "puma_control.cli.studies.os.access", return_value=False
+    ):  # a read-only folder (tests may run as root)
+        run_cli("run", "ct-matched", "--quick", "--out", str(tmp_path))
+
+
+def nothing_written(error):
+    assert "Traceback" not in error.stderr
+
+
+CASES = [
+    Case("no command", cli(), CommandFailed, "required: command"),
+    Case("unknown command", cli("simulate"), CommandFailed, "invalid choice: 'simulate'"),
+    Case("unknown option", cli("info", "--verbose"), CommandFailed, "unrecognized arguments: --verbose"),
+    Case("run without a study name", cli("run"), CommandFailed, "the following arguments are required: NAME"),
+    Case(
+        "run of an unknown study",
+        cli("run", "ct-perfect", "--out", "{tmp}"),
+        CommandFailed,
+        "unknown scenario 'ct-perfect'",
+    ),
+    Case("run --out pointing at a file", out_is_a_file, CommandFailed, "is a file; pass a folder", nothing_written),
+    Case("run --out inside a file", out_under_a_file, CommandFailed, "cannot create the --out folder", nothing_written),
+    Case(
+        "run --out into a read-only folder",
+        out_read_only,
+        CommandFailed,
+        "is not writable; pass another folder",
+        nothing_written,
+    ),
+]
+
+
+@pytest.mark.parametrize("case", CASES, ids=case_ids(CASES))
+def test_bad_command_line(case, tmp_path):
+    check_case(case, tmp_path)

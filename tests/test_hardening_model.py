@@ -1,0 +1,177 @@
+"""Catalogue: bad arguments to the robot model (states, forces, frames, payloads, parameters,
+perturbations) and to the PUMA loaders."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+import pytest
+from test_hardening_catalogue import Case, case_ids, check_case
+
+from puma_control import load_puma
+from puma_control.errors import InvalidInputError, PhysicalConsistencyWarning, UnknownNameError
+from puma_control.robots.puma560 import puma_configuration
+
+Z = np.zeros(3)
+
+
+@lru_cache(maxsize=1)
+def puma():
+    return load_puma()
+
+
+def call(method: str, *args, **kwargs):
+    """An action that calls ``puma().<method>(*args, **kwargs)``."""
+    return lambda tmp_path: getattr(puma(), method)(*args, **kwargs)
+
+
+CASES = [
+    Case(
+        "q of the wrong length",
+        call("mass_matrix", np.zeros(6)),
+        InvalidInputError,
+        "q must have shape (3,), got shape (6,)",
+    ),
+    Case(
+        "q as a column",
+        call("mass_matrix", np.zeros((3, 1))),
+        InvalidInputError,
+        "q must have shape (3,), got shape (3, 1)",
+    ),
+    Case("q as text", call("gravity", "abc"), InvalidInputError, "q must be a numeric array"),
+    Case("q with None", call("gravity", [0.0, None, 0.0]), InvalidInputError, "q contains NaN or inf at index [1]"),
+    Case("q nested ragged list", call("gravity", [[0.0], 0.0, 0.0]), InvalidInputError, "q must be a numeric array"),
+    Case("NaN in q", call("gravity", [0.0, np.nan, 0.0]), InvalidInputError, "q contains NaN or inf at index [1]"),
+    Case("infinite q", call("frame_pose", [np.inf, 0.0, 0.0]), InvalidInputError, "q contains NaN or inf at index [0]"),
+    Case(
+        "complex q (imaginary part would be dropped)",
+        call("mass_matrix", np.array([0.0, 1j, 0.0])),
+        InvalidInputError,
+        "q has complex values",
+    ),
+    Case("v of the wrong length", call("coriolis_matrix", Z, np.zeros(2)), InvalidInputError, "v must have shape (3,)"),
+    Case(
+        "NaN in v",
+        call("nonlinear_effects", Z, [0.0, 0.0, np.nan]),
+        InvalidInputError,
+        "v contains NaN or inf at index [2]",
+    ),
+    Case(
+        "a of the wrong length",
+        call("inverse_dynamics", Z, Z, np.zeros(4)),
+        InvalidInputError,
+        "a must have shape (3,)",
+    ),
+    Case("tau with NaN", call("forward_dynamics", Z, Z, [np.nan, 0.0, 0.0]), InvalidInputError, "tau contains NaN"),
+    Case(
+        "f_ext of 4 components",
+        call("forward_dynamics", Z, Z, Z, f_ext=np.zeros(4)),
+        InvalidInputError,
+        "f_ext must be a force (3,) or a wrench (6,)",
+    ),
+    Case("f_ext with NaN", call("external_torque", Z, [np.nan, 0.0, 0.0]), InvalidInputError, "f_ext contains NaN"),
+    Case("unknown frame", call("frame_position", Z, "tool"), UnknownNameError, "unknown frame 'tool'"),
+    Case(
+        "regressor with complex a",
+        call("regressor", Z, Z, np.array([1j, 0, 0])),
+        InvalidInputError,
+        "a has complex values",
+    ),
+    Case(
+        "negative payload mass", call("with_payload", -1.0), InvalidInputError, "payload mass must be finite and >= 0"
+    ),
+    Case("NaN payload mass", call("with_payload", np.nan), InvalidInputError, "payload mass must be finite"),
+    Case(
+        "payload COM of 2 components",
+        call("with_payload", 1.0, com=[0.0, 0.1]),
+        InvalidInputError,
+        "payload com must have shape (3,)",
+    ),
+    Case(
+        "payload inertia not 3x3",
+        call("with_payload", 1.0, inertia=np.eye(2)),
+        InvalidInputError,
+        "payload inertia must have shape (3, 3)",
+    ),
+    Case(
+        "negative payload inertia",
+        call("with_payload", 1.0, inertia=-np.eye(3)),
+        InvalidInputError,
+        "payload inertia must be symmetric positive semi-definite",
+    ),
+    Case(
+        "non-symmetric payload inertia",
+        call("with_payload", 1.0, inertia=np.array([[1.0, 0.5, 0], [0, 1, 0], [0, 0, 1]])),
+        InvalidInputError,
+        "payload inertia must be symmetric",
+    ),
+    Case(
+        "payload on an unknown frame",
+        call("with_payload", 1.0, frame="gripper"),
+        UnknownNameError,
+        "unknown frame 'gripper'",
+    ),
+    Case(
+        "parameters of the wrong length",
+        call("with_parameters", np.ones(7)),
+        InvalidInputError,
+        "parameters must have shape (30,)",
+    ),
+    Case("NaN parameters", call("with_parameters", np.full(30, np.nan)), InvalidInputError, "parameters contains NaN"),
+    Case(
+        "negated parameters (negative masses)",
+        lambda p: puma().with_parameters(-puma().parameters()),
+        PhysicalConsistencyWarning,
+        "mass -1.0 kg is negative",
+    ),
+    Case(
+        "massless body with a negative rotational inertia",
+        lambda p: puma().with_parameters(
+            np.concatenate([[0.0, 0, 0, 0, -1.0, 0, 1.0, 0, 0, 1.0], puma().parameters()[10:]])
+        ),
+        InvalidInputError,
+        "do not make an inertia",
+    ),
+    Case("negative armature", call("with_armature", [-1.0, 0.0, 0.0]), InvalidInputError, "armature must be >= 0"),
+    Case(
+        "armature of the wrong length", call("with_armature", [1.0]), InvalidInputError, "armature must have shape (3,)"
+    ),
+    Case("perturbation fraction of 1", call("perturbed", 1.0, seed=0), InvalidInputError, "fraction must be < 1"),
+    Case(
+        "negative perturbation fraction",
+        call("perturbed", -0.1, seed=0),
+        InvalidInputError,
+        "fraction must be finite and >= 0",
+    ),
+    Case("NaN perturbation fraction", call("perturbed", np.nan, seed=0), InvalidInputError, "fraction must be finite"),
+    Case(
+        "perturbation seed -1",
+        call("perturbed", 0.1, seed=-1),
+        InvalidInputError,
+        "seed must be an integer >= 0, got -1",
+    ),
+    Case(
+        "fractional perturbation seed", call("perturbed", 0.1, seed=2.5), InvalidInputError, "seed must be an integer"
+    ),
+    Case("perturbation seed as text", call("perturbed", 0.1, seed="7"), InvalidInputError, "seed must be an integer"),
+    Case("unknown PUMA variant", lambda p: load_puma("real"), UnknownNameError, "unknown variant 'real'"),
+    Case("unknown wrist mode", lambda p: load_puma("true", "loose"), UnknownNameError, "unknown wrist mode 'loose'"),
+    Case(
+        "unknown named configuration",
+        lambda p: puma_configuration("qx"),
+        UnknownNameError,
+        "unknown configuration 'qx'",
+    ),
+    Case(
+        "unknown example robot",
+        lambda p: __import__("puma_control.robots.example_robots", fromlist=["x"]).load_example_robot("r2d2"),
+        UnknownNameError,
+        "unknown example robot 'r2d2'",
+    ),
+]
+
+
+@pytest.mark.parametrize("case", CASES, ids=case_ids(CASES))
+def test_bad_model_input(case, tmp_path):
+    check_case(case, tmp_path)

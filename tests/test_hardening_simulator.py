@@ -1,0 +1,299 @@
+"""Catalogue: bad simulator settings and run arguments, and faults inside the loop (the
+controller or the environment raising, a non-finite torque, divergence), which keep the rows
+computed so far on the error's ``result``."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+import pytest
+from test_hardening_catalogue import Case, case_ids, check_case
+
+from puma_control import load_puma
+from puma_control.controllers import ComputedTorque
+from puma_control.environment import AppliedWrench
+from puma_control.errors import InvalidInputError, SimulationDivergedError, SimulationFailedError
+from puma_control.simulation.plant_effects import JointFriction, MeasurementNoise, PlantEffects
+from puma_control.simulation.simulator import Simulator
+from puma_control.trajectories import Constant
+
+DT = 1e-3
+
+
+@lru_cache(maxsize=1)
+def puma():
+    return load_puma()
+
+
+def controller(**gains):
+    model = puma()
+    return ComputedTorque(model, Constant(np.array([0.0, -0.5, 0.5])), **gains)
+
+
+def simulator(**options):
+    """An action that builds a simulator of the 3-DOF PUMA with ``options``."""
+    options.setdefault("dt", DT)
+    return lambda tmp_path: Simulator(puma(), options.pop("controller", None) or controller(), **options)
+
+
+def effects(**fields):
+    return simulator(effects=PlantEffects(**fields))
+
+
+def friction(**changes):
+    values = {"viscous": np.ones(3), "coulomb_positive": np.ones(3), "coulomb_negative": -np.ones(3), **changes}
+    return effects(friction=JointFriction(**values))
+
+
+def run(duration=0.05, q0=(0.0, -0.5, 0.5), *, sim=None, **arguments):
+    """An action that runs ``duration`` from ``q0`` with a simulator from ``sim`` (options)."""
+
+    def action(tmp_path):
+        options = dict(sim or {})
+        options.setdefault("dt", DT)
+        made = Simulator(puma(), options.pop("controller", None) or controller(), **options)
+        return made.run(duration, q0, **arguments)
+
+    return action
+
+
+class Failing:
+    """A controller that holds zero torque, then raises (or returns ``bad``) from ``at`` on."""
+
+    def __init__(self, at: float, bad: object = None, in_reset: bool = False) -> None:
+        self.at, self.bad, self.in_reset = at, bad, in_reset
+
+    def reset(self, t0, measurement):
+        if self.in_reset:
+            raise RuntimeError("cannot start")
+
+    def update(self, t, measurement):
+        if t >= self.at - 1e-12:
+            if self.bad is None:
+                raise ZeroDivisionError("gain schedule divided by zero")
+            return self.bad
+        return np.zeros(3)
+
+
+class NoJoints:
+    """A robot model with no moving joint."""
+
+    name, nq, nv, ee_frame = "rigid", 0, 0, "ee"
+
+
+def partial(rows: int, status: str):
+    """Check that the error keeps ``rows`` rows with ``status`` and chains the cause."""
+
+    def check(error):
+        assert error.result is not None and len(error.result) == rows, len(error.result)
+        assert error.result.metadata["status"] == status
+        np.testing.assert_allclose(error.result.t, np.arange(rows) * DT, atol=1e-12)
+        if status == "failed":
+            assert error.__cause__ is not None
+
+    return check
+
+
+def raising_disturbance(t):
+    if t > 0.0205:
+        raise KeyError("profile table ends at 0.02 s")
+    return np.zeros(3)
+
+
+CASES = [
+    Case("dt = 0", simulator(dt=0.0), InvalidInputError, "dt must be finite and > 0"),
+    Case("negative dt", simulator(dt=-1e-3), InvalidInputError, "dt must be finite and > 0, got -0.001"),
+    Case("NaN dt", simulator(dt=float("nan")), InvalidInputError, "dt must be finite"),
+    Case("dt as text", simulator(dt="1ms"), InvalidInputError, "dt must be a number, got '1ms'"),
+    Case(
+        "control period not a multiple of dt",
+        simulator(control_period=2.5e-3),
+        InvalidInputError,
+        "whole multiple of dt",
+    ),
+    Case(
+        "negative control period",
+        simulator(control_period=-1e-3),
+        InvalidInputError,
+        "control_period must be finite and > 0",
+    ),
+    Case("control period shorter than dt", simulator(control_period=5e-4), InvalidInputError, "whole multiple of dt"),
+    Case("unknown integrator", simulator(integrator="euler"), InvalidInputError, "integrator must be one of"),
+    Case("controller without update", simulator(controller=object()), InvalidInputError, "is not a controller"),
+    Case(
+        "negative max joint speed",
+        simulator(max_joint_speed=-1.0),
+        InvalidInputError,
+        "max_joint_speed must be finite and > 0",
+    ),
+    Case(
+        "negative torque limit",
+        effects(torque_limit=np.array([-1.0, 100.0, 100.0])),
+        InvalidInputError,
+        "torque_limit must be >= 0",
+    ),
+    Case(
+        "torque limit of the wrong length",
+        effects(torque_limit=np.ones(2)),
+        InvalidInputError,
+        "torque_limit must have shape (3,)",
+    ),
+    Case(
+        "NaN torque limit",
+        effects(torque_limit=np.array([np.nan, 1.0, 1.0])),
+        InvalidInputError,
+        "torque_limit contains NaN",
+    ),
+    Case(
+        "NaN position noise",
+        effects(noise=MeasurementNoise(q_std=np.nan)),
+        InvalidInputError,
+        "noise.q_std is a standard deviation",
+    ),
+    Case(
+        "negative velocity noise",
+        effects(noise=MeasurementNoise(v_std=-0.1)),
+        InvalidInputError,
+        "noise.v_std is a standard deviation",
+    ),
+    Case(
+        "infinite force noise",
+        effects(noise=MeasurementNoise(force_std=np.inf)),
+        InvalidInputError,
+        "noise.force_std is a standard deviation",
+    ),
+    Case(
+        "noise of the wrong length",
+        effects(noise=MeasurementNoise(q_std=np.ones(2))),
+        InvalidInputError,
+        "noise.q_std must be a number or 3 numbers",
+    ),
+    Case(
+        "noise as text",
+        effects(noise=MeasurementNoise(q_std="small")),
+        InvalidInputError,
+        "noise.q_std must be a number",
+    ),
+    Case(
+        "negative noise seed",
+        effects(noise=MeasurementNoise(seed=-1)),
+        InvalidInputError,
+        "noise.seed must be an integer >= 0",
+    ),
+    Case(
+        "fractional noise seed",
+        effects(noise=MeasurementNoise(seed=1.5)),
+        InvalidInputError,
+        "noise.seed must be an integer",
+    ),
+    Case(
+        "negative viscous friction", friction(viscous=-np.ones(3)), InvalidInputError, "friction.viscous must be >= 0"
+    ),
+    Case(
+        "positive negative-direction Coulomb friction",
+        friction(coulomb_negative=np.ones(3)),
+        InvalidInputError,
+        "friction.coulomb_negative must be <= 0",
+    ),
+    Case(
+        "friction of the wrong length",
+        friction(viscous=np.ones(6)),
+        InvalidInputError,
+        "friction.viscous must have shape (3,)",
+    ),
+    Case(
+        "zero friction smoothing",
+        friction(smoothing=0.0),
+        InvalidInputError,
+        "friction.smoothing must be finite and > 0",
+    ),
+    Case(
+        "negative control delay", effects(control_delay=-1), InvalidInputError, "control_delay must be a whole number"
+    ),
+    Case(
+        "fractional control delay",
+        effects(control_delay=1.5),
+        InvalidInputError,
+        "control_delay must be a whole number",
+    ),
+    Case("duration = 0", run(0.0), InvalidInputError, "duration must be finite and > 0"),
+    Case("NaN duration", run(float("nan")), InvalidInputError, "duration must be finite"),
+    Case(
+        "dt that does not divide the duration (0.3 s into 1 s)",
+        run(1.0, sim={"dt": 0.3}),
+        InvalidInputError,
+        "not a whole number of steps dt = 0.3 s",
+    ),
+    Case("dt longer than the duration", run(0.01, sim={"dt": 0.05}), InvalidInputError, "longer than the duration"),
+    Case(
+        "dt = 1e-12 over 1 s (terabytes of rows)",
+        run(1.0, sim={"dt": 1e-12}),
+        InvalidInputError,
+        "more than the limit of 1e+07",
+    ),
+    Case("q0 of the wrong length", run(q0=np.zeros(6)), InvalidInputError, "q0 must have shape (3,)"),
+    Case("NaN in q0", run(q0=[0.0, np.nan, 0.0]), InvalidInputError, "q0 contains NaN or inf at index [1]"),
+    Case("complex q0", run(q0=np.array([0.0, 0.1j, 0.0])), InvalidInputError, "q0 has complex values"),
+    Case("infinite v0", run(v0=[np.inf, 0.0, 0.0]), InvalidInputError, "v0 contains NaN or inf"),
+    Case("NaN start time", run(t0=float("nan")), InvalidInputError, "t0 must be finite"),
+    Case(
+        "plant without a moving joint",
+        lambda p: Simulator(NoJoints(), controller()).run(0.01, np.zeros(0)),
+        InvalidInputError,
+        "has no moving joint",
+    ),
+    Case(
+        "controller raising in update mid-run",
+        run(sim={"controller": Failing(0.01)}),
+        SimulationFailedError,
+        "ZeroDivisionError: gain schedule divided by zero",
+        partial(10, "failed"),
+    ),
+    Case(
+        "controller raising in reset",
+        run(sim={"controller": Failing(1.0, in_reset=True)}),
+        SimulationFailedError,
+        "RuntimeError: cannot start",
+        partial(0, "failed"),
+    ),
+    Case(
+        "controller returning the wrong shape mid-run",
+        run(sim={"controller": Failing(0.005, bad=np.zeros(2))}),
+        SimulationFailedError,
+        "returned shape (2,), expected (3,)",
+        partial(5, "failed"),
+    ),
+    Case(
+        "controller returning text",
+        run(sim={"controller": Failing(0.005, bad="push")}),
+        SimulationFailedError,
+        "ValueError",
+        partial(5, "failed"),
+    ),
+    Case(
+        "controller returning NaN mid-run",
+        run(sim={"controller": Failing(0.007, bad=np.full(3, np.nan))}),
+        SimulationDivergedError,
+        "non-finite torque",
+        partial(7, "diverged"),
+    ),
+    Case(
+        "environment element raising mid-run",
+        run(sim={"environment": [AppliedWrench(raising_disturbance)]}),
+        SimulationFailedError,
+        "KeyError",
+        partial(21, "failed"),
+    ),
+    Case(
+        "gains that make the loop diverge",
+        run(0.5, sim={"controller": controller(kp=1e9, kd=1e6), "dt": 1e-2}),
+        SimulationDivergedError,
+        "diverged at t =",
+    ),
+]
+
+
+@pytest.mark.parametrize("case", CASES, ids=case_ids(CASES))
+def test_bad_simulation(case, tmp_path):
+    check_case(case, tmp_path)
