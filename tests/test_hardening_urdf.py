@@ -95,11 +95,13 @@ def load_text(text: str | bytes, **options):
     return lambda tmp_path: PinocchioModel.from_urdf(write(tmp_path, text), **options)
 
 
-def _chain(links: int) -> str:
+def _chain(links: int, kind: str = "fixed") -> str:
+    limit = '<limit lower="-1" upper="1" effort="1" velocity="1"/>' if kind == "revolute" else ""
     body = ['<robot name="long">', '<link name="l0"/>']
     for i in range(1, links):
         body.append(
-            f'<link name="l{i}"/><joint name="j{i}" type="fixed"><parent link="l{i - 1}"/><child link="l{i}"/></joint>'
+            f'<link name="l{i}"/><joint name="j{i}" type="{kind}"><parent link="l{i - 1}"/><child link="l{i}"/>'
+            f"{limit}</joint>"
         )
     return "\n".join([*body, "</robot>"])
 
@@ -508,6 +510,12 @@ CASES = [
     Case("<limit> without effort", load_edited(('effort="100" ', "")), URDFError, "<limit> has no 'effort'"),
     Case("file over 10 MB", _load_big_file, URDFError, "more than the limit of 10000000"),
     Case("1001 links", load_text(_chain(1001)), URDFError, "more than the limit of 1000"),
+    Case(
+        "101 moving joints",
+        load_text(_chain(102, "revolute")),
+        URDFError,
+        "101 moving joints, more than the limit of 100",
+    ),
     Case("over 100 000 XML elements", load_text(_many_elements(100_005)), URDFError, "more than the limit of 100000"),
     Case(
         "no moving joint",

@@ -30,6 +30,11 @@ MAX_URDF_LINKS = 1000
 MAX_URDF_ELEMENTS = 100_000
 """Largest number of XML elements accepted."""
 
+MAX_URDF_MOVING_JOINTS = 100
+"""Largest number of moving (not fixed) joints accepted: Pinocchio's data for a chain of n
+moving joints grows as n^3 (200 take 0.9 GB and 7 s to load, 400 take 6 GB); arms and
+humanoids have fewer than 70."""
+
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 """The joint types of the URDF specification."""
 
@@ -139,6 +144,9 @@ def check_urdf_structure(file: Path, root: etree._Element) -> URDFSummary:
         if name in summary.joints:
             raise fail(f"two joints are named {name!r}; joint names must be unique")
         summary.joints[name] = _check_joint(joint, name, known_links, fail)
+    moving = sum(1 for kind, _, _ in summary.joints.values() if kind != "fixed")
+    if moving > MAX_URDF_MOVING_JOINTS:
+        raise fail(f"it has {moving} moving joints, more than the limit of {MAX_URDF_MOVING_JOINTS}")
     for joint in joints:
         mimic = joint.find("mimic")
         if mimic is not None:
