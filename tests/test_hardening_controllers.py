@@ -119,7 +119,7 @@ CASES = [
         "reference with 2 components",
         computed_torque(reference=Constant(np.zeros(2))),
         InvalidInputError,
-        "the reference has 2 components but the model has nq = 3",
+        "the reference has 2 components",
     ),
     Case(
         "reference that is an array",

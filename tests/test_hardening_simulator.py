@@ -80,6 +80,9 @@ class NoJoints:
     """A robot model with no moving joint."""
 
     name, nq, nv, ee_frame = "rigid", 0, 0, "ee"
+    lower_position_limit = upper_position_limit = velocity_limit = effort_limit = np.zeros(0)
+    joint_names: tuple[str, ...] = ()
+    frame_names = ("ee",)
 
 
 def partial(rows: int, status: str):
