@@ -26,9 +26,14 @@ def out_under_a_file(tmp_path):
 
 def out_read_only(tmp_path):
     with mock.patch(
-        "puma_control.cli.studies.os.access", return_value=False
+        "puma_control.cli.output_checks.os.access", return_value=False
     ):  # a read-only folder (tests may run as root)
         run_cli("run", "ct-matched", "--quick", "--out", str(tmp_path))
+
+
+def urdf_out_is_a_file(tmp_path):
+    (tmp_path / "urdf").write_text("not a folder")
+    run_cli("urdf", "--out", str(tmp_path / "urdf"))
 
 
 def nothing_written(error):
@@ -48,6 +53,7 @@ CASES = [
     ),
     Case("run --out pointing at a file", out_is_a_file, CommandFailed, "is a file; pass a folder", nothing_written),
     Case("run --out inside a file", out_under_a_file, CommandFailed, "cannot create the --out folder", nothing_written),
+    Case("urdf --out pointing at a file", urdf_out_is_a_file, CommandFailed, "is a file; pass a folder"),
     Case(
         "run --out into a read-only folder",
         out_read_only,

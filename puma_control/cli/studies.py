@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import os
 from pathlib import Path
 
-from puma_control.errors import InvalidInputError
+from puma_control.cli.output_checks import check_output_folder
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
@@ -23,24 +22,12 @@ def _format_metric(value: float) -> str:
     return f"{value:.6g}" if isinstance(value, float) else str(value)
 
 
-def _check_output_root(out: Path) -> None:
-    """Refuse an ``--out`` that is a file or cannot be created or written."""
-    if out.exists() and not out.is_dir():
-        raise InvalidInputError(f"--out {out} is a file; pass a folder")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InvalidInputError(f"cannot create the --out folder {out}: {exc.strerror}; pass another folder") from None
-    if not os.access(out, os.W_OK | os.X_OK):
-        raise InvalidInputError(f"the --out folder {out} is not writable; pass another folder")
-
-
 def _cmd_run(args: argparse.Namespace) -> int:
     from puma_control.cli.progress import simulation_progress
     from puma_control.report.studies import get_scenario
 
     selected = [get_scenario(name) for name in args.names]  # fail early on a typo
-    _check_output_root(Path(args.out))  # before any simulation runs
+    check_output_folder(args.out)  # before any simulation runs
     for entry in selected:
         with simulation_progress(entry.name, quiet=args.quiet):
             run = entry.run(quick=args.quick)

@@ -6,9 +6,10 @@ import argparse
 
 
 def _cmd_urdf(args: argparse.Namespace) -> int:
+    from puma_control.cli.output_checks import check_output_folder
     from puma_control.robots.puma_urdf import write_puma_urdfs
 
-    for path in write_puma_urdfs(args.out):
+    for path in write_puma_urdfs(check_output_folder(args.out)):
         print(path)
     return 0
 
