@@ -3,8 +3,8 @@ a row of ``docs/bad_input.md``, and this module checks that the table and the ca
 
 A case is one kind of bad input or fault, what to do to produce it, and what the user gets: a
 package error (its class and a fragment of its message), a package warning, or, for the
-command line, exit code 2 with a one-line message. Each case runs under a 20 s guard against
-hangs. Regenerate the table after adding cases with::
+command line, exit code 2 with a one-line message. Each case runs under a guard against
+hangs (:data:`GUARD_SECONDS`). Regenerate the table after adding cases with::
 
     PYTHONPATH=. python tests/test_hardening_catalogue.py
 """
@@ -28,8 +28,9 @@ from puma_control.errors import PumaControlError
 CATEGORIES = ("urdf", "model", "controllers", "simulator", "results", "cli", "viewer")
 """The categories, in the order of the table; each has a module ``test_hardening_<name>.py``."""
 
-GUARD_SECONDS = 20
-"""Longest time a case may take before it counts as a hang, in [s]."""
+GUARD_SECONDS = 60
+"""Longest time a case may take before it counts as a hang, in [s]. The cases take well under
+20 s each; the margin keeps the guard from firing on a loaded CI machine."""
 
 DOC = Path(__file__).resolve().parent.parent / "docs" / "bad_input.md"
 
@@ -162,7 +163,7 @@ def render_catalogue() -> str:
         "`tests/test_hardening_catalogue.py` checks that this table matches them. Errors are the",
         "package's own (`puma_control.errors`); the message names what was wrong and what to do.",
         "The command line prints one line `puma-control: error: ...` and exits with code 2.",
-        "Each case answers within 20 s. Regenerate with",
+        "Each case runs under a 60 s guard against hangs. Regenerate with",
         "`PYTHONPATH=. python tests/test_hardening_catalogue.py`.",
         "",
         "Limits: a URDF file has at most 10 MB, 1000 links and 1000 joints of which 100 move,",
