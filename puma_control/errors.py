@@ -118,3 +118,17 @@ def unknown_name(kind: str, name: object, known: list[str] | tuple[str, ...]) ->
     shown = ", ".join(repr(k) for k in known[:40])
     more = f" (and {len(known) - 40} more)" if len(known) > 40 else ""
     return UnknownNameError(f"unknown {kind} {name!r}; known {kind}s: {shown}{more}")
+
+
+class ReportError(PumaControlError):
+    """The reproduction of the source report could not be made as asked (an output folder in
+    use or not writable, a claim whose check raised)."""
+
+
+class ClaimError(ReportError):
+    """A claim's check raised: a coding error in the claim or its metrics, named by the
+    claim's key (the original exception is chained)."""
+
+
+class StudyNotRunError(UnknownNameError):
+    """A claim needs the metrics of a study that did not run or failed."""

@@ -1,4 +1,5 @@
-"""Run the whole reproduction: studies, claims, tables, report files."""
+"""Run the whole reproduction: every registered study, their claims, the tables and the
+report files."""
 
 from __future__ import annotations
 
@@ -7,33 +8,20 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
-from puma_control.report.claims import ClaimResult, Metrics, evaluate_claims, failed_guarantees
-from puma_control.report.report_claims import REPORT_CLAIMS, report_tables
-from puma_control.report.runner import StudyOutcome, run_studies
-from puma_control.report.writer import Table, write_html, write_markdown
+from puma_control.report.claims import ClaimResult, Metrics, evaluate_claims, failed_guarantees, unevaluated
+from puma_control.report.output_folder import FolderLock, clear_previous_reproduction, prepare_output_folder
+from puma_control.report.registry import all_claims, studies
+from puma_control.report.report_tables import report_tables
+from puma_control.report.runner import StudyOutcome, check_jobs, run_studies
+from puma_control.report.schedule import longest_first, read_durations, record_durations
+from puma_control.report.writer import REPORT_TITLE, Table, write_html, write_markdown
 
-STUDIES = (
-    "ct-matched",
-    "ct-mismatched",
-    "ct-payload",
-    "adaptive-p1000",
-    "adaptive-p1",
-    "adaptive-payload",
-    "robust-bound",
-    "robust-constant-150",
-    "robust-constant-250",
-    "robust-matched-150",
-    "robust-varying-150",
-    "ct-disturbed-150",
-    "robust-sign-150",
-    "impedance-wall",
-    "impedance-step",
-    "parallel-force",
-    "hybrid-force",
-    "hybrid-kdf-sweep",
-)
-"""The scenarios the reproduction runs, in the report's order."""
+
+def study_names() -> tuple[str, ...]:
+    """The studies the reproduction runs: every registered study, in the report's order."""
+    return tuple(studies())
 
 
 @dataclass
@@ -41,12 +29,13 @@ class Reproduction:
     """What :func:`reproduce` made.
 
     Attributes:
-        outcomes: One per study.
+        outcomes: One per study that finished.
         claims: The claims with their verdicts.
         tables: Extra tables (the report's Table 2 analogue, ...).
         markdown: Path of the Markdown report.
         html: Path of the HTML report.
         wall_time: Total wall time, in [s].
+        interrupted: Stopped by Ctrl-C; the report is marked incomplete.
     """
 
     outcomes: list[StudyOutcome]
@@ -55,6 +44,7 @@ class Reproduction:
     markdown: Path
     html: Path
     wall_time: float
+    interrupted: bool = False
 
     @property
     def failed_guarantees(self) -> list[ClaimResult]:
@@ -62,7 +52,13 @@ class Reproduction:
         return failed_guarantees(self.claims)
 
     @property
+    def unevaluated(self) -> list[ClaimResult]:
+        """Claims that could not be evaluated (a failure of the reproduction)."""
+        return unevaluated(self.claims)
+
+    @property
     def failed_studies(self) -> list[StudyOutcome]:
+        """Studies that raised."""
         return [o for o in self.outcomes if o.error]
 
 
@@ -74,39 +70,63 @@ def reproduce(
     report: Callable[[str], None] | None = None,
 ) -> Reproduction:
     """Run every study and write ``report.md`` and ``report.html`` into ``out_dir`` (with
-    ``figures/`` and ``results/`` beside them).
+    ``figures/``, ``results/`` and ``durations.json`` beside them).
+
+    The folder is checked before any study runs (see :mod:`~puma_control.report.
+    output_folder`) and locked for the run. On Ctrl-C the workers are stopped and a report
+    marked incomplete is written from the studies that finished.
 
     Args:
         out_dir: Output folder.
         quick: Shortened runs (for tests); claims are still evaluated.
         jobs: Worker processes (default: one per core).
         report: Where progress lines go (default: standard error).
+
+    Raises:
+        ReportError: The output folder is a file, not writable, holds other content, or
+            another reproduction writes into it.
+        InvalidInputError: ``jobs`` is not a positive integer.
     """
     from puma_control import __version__
 
+    check_jobs(jobs)
     started = time.perf_counter()
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    kwargs = {} if report is None else {"report": report}
-    outcomes = run_studies(STUDIES, out, quick=quick, jobs=jobs, **kwargs)
-    metrics = Metrics({o.name: o.metrics for o in outcomes if o.error is None})
-    claims = evaluate_claims(REPORT_CLAIMS, metrics)
-    tables = report_tables(metrics)
-    wall_time = time.perf_counter() - started
-    passed = sum(c.status == "pass" for c in claims)
-    preamble = [
-        f"puma-control {__version__}, Python {platform.python_version()}, {platform.machine()}; "
-        f"{'quick (shortened) runs' if quick else 'full runs'}; total wall time {wall_time:.1f} s.",
-        f"{passed} of {len(claims)} claims confirmed; guaranteed claims failing: {len(failed_guarantees(claims))}.",
-        "Every 'ours' value comes from the runs that wrote this page.",
-    ]
-    common = {
-        "title": "PUMA 560 model-based control: reproduction of the source report",
-        "preamble": preamble,
-        "claims": claims,
-        "tables": tables,
-        "outcomes": outcomes,
-    }
-    markdown = write_markdown(out / "report.md", **common)
-    page = write_html(out / "report.html", **common)
-    return Reproduction(outcomes, claims, tables, markdown, page, time.perf_counter() - started)
+    out = prepare_output_folder(out_dir)
+    names = study_names()
+    with FolderLock(out):
+        previous = read_durations(out)
+        clear_previous_reproduction(out)
+        kwargs = {} if report is None else {"report": report}
+        run = run_studies(names, out, quick=quick, jobs=jobs, order=longest_first(names, previous), **kwargs)
+        outcomes = run.outcomes
+        record_durations(out, {**previous, **{o.name: o.wall_time for o in outcomes if o.error is None}})
+        metrics = Metrics({o.name: o.metrics for o in outcomes if o.error is None and o.metrics is not None})
+        claims = evaluate_claims(all_claims(), metrics)
+        tables = report_tables(metrics)
+        wall_time = time.perf_counter() - started
+        passed = sum(c.status == "pass" for c in claims)
+        preamble = [
+            f"puma-control {__version__}, Python {platform.python_version()}, {platform.machine()}; "
+            f"{'quick (shortened) runs' if quick else 'full runs'}; total wall time {wall_time:.1f} s.",
+            f"{passed} of {len(claims)} claims confirmed; guaranteed claims failing: {len(failed_guarantees(claims))}; "
+            f"not evaluated: {len(unevaluated(claims))}.",
+            "Every 'ours' value comes from the runs that wrote this page.",
+        ]
+        if run.interrupted:
+            preamble.insert(
+                0,
+                f"**INCOMPLETE: interrupted (Ctrl-C) after {len(outcomes)} of {len(names)} studies; claims of the "
+                "studies that did not finish are not evaluated.**",
+            )
+        common: dict[str, Any] = {
+            "title": REPORT_TITLE,
+            "preamble": preamble,
+            "claims": claims,
+            "tables": tables,
+            "outcomes": outcomes,
+        }
+        markdown = write_markdown(out / "report.md", **common)
+        page = write_html(out / "report.html", **common)
+    return Reproduction(
+        outcomes, claims, tables, markdown, page, time.perf_counter() - started, interrupted=run.interrupted
+    )

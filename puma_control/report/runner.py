@@ -1,49 +1,48 @@
-"""Run every study of the source report, in parallel worker processes, and collect what each
+"""Run studies of the source report, in parallel worker processes, and collect what each
 wrote: results (``.npz``), figures (``.png``), metrics and notes.
 
-Workers return plain dicts (metrics, notes, file names, captions), never figures or results,
-so nothing unpicklable crosses the process boundary.
+Workers return :class:`StudyOutcome` objects (typed metrics, notes, file names, captions),
+never figures or results. They ignore SIGINT: on Ctrl-C (to the process group or to the main
+process alone) the main process terminates the workers at once (``multiprocessing.Pool.
+terminate``), and :func:`run_studies` returns what finished, marked ``interrupted``.
 """
 
 from __future__ import annotations
 
+import multiprocessing
 import os
+import signal
 import sys
 import time
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 
-EXPECTED_SECONDS = {
-    "hybrid-kdf-sweep": 18.0,
-    "hybrid-force": 9.0,
-    "impedance-wall": 8.0,
-    "parallel-force": 6.0,
-    "impedance-step": 6.0,
-    "robust-varying-150": 5.5,
-}
-"""Rough single-core run times of the longest studies, in [s], to schedule them first."""
+from puma_control.errors import InvalidInputError
+from puma_control.report.typed_metrics import StudyMetrics
+
+POLL_INTERVAL = 0.1
+"""How often the main process looks at the workers, in [s] (bounds the Ctrl-C latency)."""
 
 
 @dataclass
 class StudyOutcome:
-    """What one scenario produced.
+    """What one study produced.
 
     Attributes:
-        name: Scenario name.
-        summary: The scenario's one-line summary.
-        metrics: Its metrics.
+        name: Study name.
+        summary: The study's one-line summary.
+        metrics: Its typed metrics (None if it failed).
         notes: Its notes.
         wall_time: Wall-clock time of the run alone, in [s].
         results: Paths of the saved results.
         figures: Figure file stem -> (path, caption).
-        error: The error message if the scenario failed, else None.
+        error: The error message if the study failed, else None.
     """
 
     name: str
     summary: str
-    metrics: dict[str, float] = field(default_factory=dict)
+    metrics: StudyMetrics | None = None
     notes: list[str] = field(default_factory=list)
     wall_time: float = float("nan")
     results: list[str] = field(default_factory=list)
@@ -51,12 +50,33 @@ class StudyOutcome:
     error: str | None = None
 
 
-def run_study(name: str, quick: bool, out_dir: str) -> StudyOutcome:
-    """Run one scenario and save its results into ``out_dir/results`` and its figures into
-    ``out_dir/figures``. Safe to call in a worker process."""
-    from puma_control.report.studies import get_scenario
+@dataclass
+class StudiesRun:
+    """The outcomes of :func:`run_studies`.
 
-    entry = get_scenario(name)
+    Attributes:
+        outcomes: One per study that finished, in the order of the names asked for.
+        interrupted: The run was stopped by Ctrl-C before every study finished.
+        wall_time: Wall time of all studies, in [s].
+    """
+
+    outcomes: list[StudyOutcome]
+    interrupted: bool
+    wall_time: float
+
+
+def run_study(name: str, quick: bool, out_dir: str) -> StudyOutcome:
+    """Run one study and save its results into ``out_dir/results`` and its figures into
+    ``out_dir/figures``. Safe to call in a worker process.
+
+    Args:
+        name: Study name.
+        quick: Shortened runs.
+        out_dir: The reproduction's output folder.
+    """
+    from puma_control.report.studies import get_study
+
+    entry = get_study(name)
     outcome = StudyOutcome(name=name, summary=entry.summary)
     try:
         run = entry.run(quick=quick)
@@ -71,16 +91,41 @@ def run_study(name: str, quick: bool, out_dir: str) -> StudyOutcome:
     for stem, figure in run.figures().items():
         path = figure_dir / f"{stem}.png"
         figure.savefig(path, dpi=100)
-        caption = figure._suptitle.get_text() if figure._suptitle is not None else stem
-        outcome.figures[stem] = (str(path), caption)
+        title = figure.get_suptitle()
+        outcome.figures[stem] = (str(path), title or stem)
     return outcome
 
 
 def progress_line(done: int, total: int, outcome: StudyOutcome, width: int = 20) -> str:
-    """``[ 3/17] ######-------------- ct-mismatched   0.95 s``"""
+    """``[ 3/17] ######-------------- ct-mismatched   0.95 s``
+
+    Args:
+        done: Studies finished so far.
+        total: Studies in the run.
+        outcome: The study that just finished.
+        width: Width of the bar, in characters.
+    """
     filled = round(width * done / total)
     status = f"{outcome.wall_time:6.2f} s" if outcome.error is None else "FAILED: " + outcome.error
     return f"[{done:2d}/{total}] {'#' * filled}{'-' * (width - filled)} {outcome.name:28s} {status}"
+
+
+def _ignore_interrupt() -> None:
+    """Worker initialiser: Ctrl-C is the main process's to handle."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def check_jobs(jobs: int | None) -> None:
+    """Reject a worker count that is not a positive integer (None: one per core).
+
+    Args:
+        jobs: Worker processes asked for.
+
+    Raises:
+        InvalidInputError: ``jobs`` is zero, negative or not an integer.
+    """
+    if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
+        raise InvalidInputError(f"--jobs must be a positive number of worker processes, got {jobs!r}")
 
 
 def run_studies(
@@ -89,25 +134,74 @@ def run_studies(
     *,
     quick: bool = False,
     jobs: int | None = None,
+    order: Sequence[str] | None = None,
     report: Callable[[str], None] = lambda line: print(line, file=sys.stderr, flush=True),
-) -> list[StudyOutcome]:
-    """Run the named scenarios, ``jobs`` at a time (default: one per core), printing a
-    progress line as each finishes. Returns the outcomes in the order of ``names``."""
+) -> StudiesRun:
+    """Run the named studies, ``jobs`` at a time, printing a progress line as each finishes.
+
+    Args:
+        names: Study names, in the report's order (the order of the outcomes).
+        out_dir: The output folder.
+        quick: Shortened runs.
+        jobs: Worker processes (default: one per core; 1 runs in this process).
+        order: The order to start them in (default: ``names``), e.g. longest first.
+        report: Where progress lines go (default: standard error).
+
+    Returns:
+        The outcomes of the studies that finished; ``interrupted`` after Ctrl-C.
+    """
+    check_jobs(jobs)
     jobs = max(1, min(len(names), jobs or os.cpu_count() or 1))
+    start_order = list(order) if order is not None else list(names)
     outcomes: dict[str, StudyOutcome] = {}
     started = time.perf_counter()
-    if jobs == 1:
-        for name in names:
-            outcomes[name] = run_study(name, quick, str(out_dir))
-            report(progress_line(len(outcomes), len(names), outcomes[name]))
-    else:
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
-            # Longest first, so that the workers finish close together.
-            ordered = sorted(names, key=lambda name: -EXPECTED_SECONDS.get(name, 1.0))
-            futures = {pool.submit(run_study, name, quick, str(out_dir)): name for name in ordered}
-            for future in as_completed(futures):
-                outcome = future.result()
-                outcomes[outcome.name] = outcome
-                report(progress_line(len(outcomes), len(names), outcome))
-    report(f"all studies: {time.perf_counter() - started:.1f} s wall time on {jobs} process(es)")
-    return [outcomes[name] for name in names]
+    interrupted = False
+    try:
+        if jobs == 1:
+            for name in start_order:
+                outcomes[name] = run_study(name, quick, str(out_dir))
+                report(progress_line(len(outcomes), len(names), outcomes[name]))
+        else:
+            _run_in_pool(
+                start_order,
+                quick,
+                str(out_dir),
+                jobs,
+                outcomes,
+                lambda o: report(progress_line(len(outcomes), len(names), o)),
+            )
+    except KeyboardInterrupt:
+        interrupted = True
+        report(f"interrupted: {len(outcomes)} of {len(names)} studies finished")
+    wall = time.perf_counter() - started
+    report(f"all studies: {wall:.1f} s wall time on {jobs} process(es)")
+    return StudiesRun([outcomes[name] for name in names if name in outcomes], interrupted, wall)
+
+
+def _run_in_pool(
+    names: Sequence[str],
+    quick: bool,
+    out_dir: str,
+    jobs: int,
+    outcomes: dict[str, StudyOutcome],
+    finished: Callable[[StudyOutcome], None],
+) -> None:
+    """Run ``names`` in a pool of ``jobs`` workers, filling ``outcomes`` as they finish; on
+    KeyboardInterrupt the workers are terminated before it propagates."""
+    pool = multiprocessing.Pool(processes=jobs, initializer=_ignore_interrupt)
+    try:
+        pending = {name: pool.apply_async(run_study, (name, quick, out_dir)) for name in names}
+        while pending:
+            for name, handle in list(pending.items()):
+                if handle.ready():
+                    outcomes[name] = handle.get()
+                    del pending[name]
+                    finished(outcomes[name])
+            if pending:
+                next(iter(pending.values())).wait(POLL_INTERVAL)
+        pool.close()
+    except BaseException:
+        pool.terminate()
+        raise
+    finally:
+        pool.join()

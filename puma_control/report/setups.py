@@ -5,13 +5,19 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 
 from puma_control.analysis.metrics import tracking_errors
 from puma_control.model.protocol import RobotModel
+from puma_control.report.defaults import JOINT_TRAJECTORY_DURATION
+from puma_control.report.typed_metrics import StudyMetrics
 from puma_control.simulation.result import SimulationResult
 from puma_control.trajectories import QuinticViaPoints
+
+T = TypeVar("T")
 
 JOINT_TRAJECTORY_TIMES = (0.0, 2.5, 5.0, 7.5, 10.0)
 """Times of the via points of the joint-space studies' trajectory, in [s]."""
@@ -27,36 +33,72 @@ JOINT_TRAJECTORY_POINTS = (
 rad, starting and ending at rest in the nominal pose, away from singularities."""
 
 
-def report_joint_trajectory(duration: float = 10.0) -> QuinticViaPoints:
+def report_joint_trajectory(duration: float = JOINT_TRAJECTORY_DURATION) -> QuinticViaPoints:
     """The smooth 3-joint trajectory shared by the computed-torque, adaptive and robust
-    studies (C2 piecewise quintic through :data:`JOINT_TRAJECTORY_POINTS`), time-scaled to
-    ``duration`` seconds."""
+    studies (C2 piecewise quintic through :data:`JOINT_TRAJECTORY_POINTS`).
+
+    Args:
+        duration: Its length, in [s] (the via points are time-scaled to it).
+    """
     times = np.array(JOINT_TRAJECTORY_TIMES) * (duration / JOINT_TRAJECTORY_TIMES[-1])
     return QuinticViaPoints(times, np.array(JOINT_TRAJECTORY_POINTS))
 
 
 def desired_ee_path(model: RobotModel, q_desired: np.ndarray) -> np.ndarray:
-    """End-effector positions along desired joint positions, world, in [m], shape (N, 3)."""
+    """End-effector positions along desired joint positions, world, in [m], shape (N, 3).
+
+    Args:
+        model: The robot (its kinematics).
+        q_desired: Desired joint positions, in [rad], shape (N, nq).
+    """
     return np.array([model.frame_position(q) for q in q_desired])
 
 
-def joint_tracking_metrics(result: SimulationResult, model: RobotModel, prefix: str = "") -> dict[str, float]:
-    """RMS and max joint error per joint [rad] and Cartesian error [m] of a joint-space run."""
+@dataclass(frozen=True, kw_only=True)
+class JointTrackingMetrics(StudyMetrics):
+    """Tracking errors of a joint-space run.
+
+    Attributes:
+        rms_error_joint_rad: RMS error of each joint, in [rad].
+        max_error_joint_rad: Largest absolute error of each joint, in [rad].
+        rms_error_joints_rad: RMS over all joints, in [rad].
+        rms_error_cartesian_m: RMS distance of the end-effector from its desired path (the
+            forward kinematics of the desired joint positions), in [m].
+        max_error_cartesian_m: Largest such distance, in [m].
+    """
+
+    rms_error_joint_rad: tuple[float, ...]
+    max_error_joint_rad: tuple[float, ...]
+    rms_error_joints_rad: float
+    rms_error_cartesian_m: float
+    max_error_cartesian_m: float
+
+
+def joint_tracking_metrics(result: SimulationResult, model: RobotModel) -> JointTrackingMetrics:
+    """RMS and max joint errors [rad] and Cartesian errors [m] of a joint-space run.
+
+    Args:
+        result: The run; its telemetry holds ``q_desired``.
+        model: The plant (its kinematics give the desired end-effector path).
+    """
     q_desired = result.telemetry["q_desired"]
     joint = tracking_errors(result.t, result.q, q_desired)
     cartesian = tracking_errors(result.t, result.ee_position, desired_ee_path(model, q_desired))
-    metrics = {}
-    for j, (rms, peak) in enumerate(zip(joint.rms, joint.max_abs, strict=False), start=1):
-        metrics[f"{prefix}rms_error_joint{j}_rad"] = float(rms)
-        metrics[f"{prefix}max_error_joint{j}_rad"] = float(peak)
-    metrics[f"{prefix}rms_error_joints_rad"] = float(joint.rms_overall)
-    metrics[f"{prefix}rms_error_cartesian_m"] = float(cartesian.rms_norm)
-    metrics[f"{prefix}max_error_cartesian_m"] = float(cartesian.max_norm)
-    return metrics
+    return JointTrackingMetrics(
+        rms_error_joint_rad=tuple(float(v) for v in joint.rms),
+        max_error_joint_rad=tuple(float(v) for v in joint.max_abs),
+        rms_error_joints_rad=float(joint.rms_overall),
+        rms_error_cartesian_m=float(cartesian.rms_norm),
+        max_error_cartesian_m=float(cartesian.max_norm),
+    )
 
 
-def timed(function: Callable[[], object]) -> tuple[object, float]:
-    """``(function(), wall time in [s])``."""
+def timed(function: Callable[[], T]) -> tuple[T, float]:
+    """``(function(), wall time in [s])``.
+
+    Args:
+        function: What to run, without arguments.
+    """
     started = time.perf_counter()
     value = function()
     return value, time.perf_counter() - started

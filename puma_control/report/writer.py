@@ -15,6 +15,9 @@ from puma_control.report.runner import StudyOutcome
 
 _FIGURE_NUMBER = re.compile(r"^fig(\d+)")
 
+REPORT_TITLE = "PUMA 560 model-based control: reproduction of the source report"
+"""Title of the reproduction's report (``report.md`` starts with ``# `` and this)."""
+
 
 @dataclass(frozen=True)
 class Table:
@@ -48,7 +51,11 @@ def claims_rows(results: Sequence[ClaimResult]) -> list[list[str]]:
     for result in results:
         claim, verdict = result.claim, result.verdict
         status = result.status.upper() + (" (guaranteed)" if claim.guaranteed else "")
-        reason = result.problem if verdict is None else ("" if verdict.passed else claim.deviation)
+        if verdict is None:
+            reason = result.problem
+        else:
+            parts = ([] if verdict.passed else [claim.deviation]) + ([verdict.note] if verdict.note else [])
+            reason = "; ".join(part for part in parts if part)
         rows.append(
             [
                 claim.key,
@@ -67,7 +74,14 @@ def claims_rows(results: Sequence[ClaimResult]) -> list[list[str]]:
 CLAIMS_HEADER = ("#", "where", "claim", "report", "ours", "condition checked", "status", "reason for a deviation")
 
 
-def _markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    """A Markdown table (``|`` in cells escaped, newlines turned into spaces).
+
+    Args:
+        header: Column titles.
+        rows: Cell texts, one sequence per row.
+    """
+
     def cell(text: str) -> str:
         return str(text).replace("|", "\\|").replace("\n", " ")
 
@@ -93,11 +107,11 @@ def write_markdown(
         "",
         "## Claims of the source report",
         "",
-        _markdown_table(CLAIMS_HEADER, claims_rows(claims)),
+        markdown_table(CLAIMS_HEADER, claims_rows(claims)),
         "",
     ]
     for table in tables:
-        parts += [f"## {table.title}", "", _markdown_table(table.header, table.rows), ""]
+        parts += [f"## {table.title}", "", markdown_table(table.header, table.rows), ""]
     parts += ["## Studies", ""]
     for outcome in outcomes:
         parts.append(f"### {outcome.name}: {outcome.summary}")
@@ -107,7 +121,11 @@ def write_markdown(
             continue
         parts.append(f"Wall time {outcome.wall_time:.2f} s.")
         parts += [f"- {note}" for note in outcome.notes]
-        parts += ["", _markdown_table(("metric", "value"), [(k, f"{v:.6g}") for k, v in outcome.metrics.items()]), ""]
+        parts += [
+            "",
+            markdown_table(("metric", "value"), [(k, f"{v:.6g}") for k, v in (outcome.metrics or {}).items()]),
+            "",
+        ]
     parts += ["## Figures", ""]
     for stem, figure_path, caption in all_figures(outcomes):
         relative = Path(figure_path).resolve().relative_to(path.parent.resolve())
@@ -165,7 +183,7 @@ def write_html(
         body.append(f"<p>Wall time {outcome.wall_time:.2f} s.</p>")
         if outcome.notes:
             body.append("<ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in outcome.notes) + "</ul>")
-        body.append(_html_table(("metric", "value"), [(k, f"{v:.6g}") for k, v in outcome.metrics.items()]))
+        body.append(_html_table(("metric", "value"), [(k, f"{v:.6g}") for k, v in (outcome.metrics or {}).items()]))
     body.append("<h2>Figures</h2>")
     for stem, figure_path, caption in all_figures(outcomes):
         data = base64.b64encode(Path(figure_path).read_bytes()).decode("ascii")

@@ -1,17 +1,37 @@
-"""The source report's studies as named scenarios (``puma-control list`` / ``run NAME``).
+"""The source report's studies (``puma-control list`` / ``run NAME`` / ``reproduce``).
 
-Every module of this package other than ``registry`` and ``common`` defines scenarios with
-the :func:`~puma_control.report.registry.scenario` decorator; importing the package
-imports them all, so a new study only needs a new module here.
+Importing this package imports every module in it; a module that describes a study
+registers it with :func:`~puma_control.report.registry.register` (see that module for the
+declarative :class:`~puma_control.report.registry.Study`), so a new study needs a new module
+here and no edit elsewhere.
 """
 
 import importlib
 import pkgutil
 
-from puma_control.report.registry import Scenario, ScenarioRun, get_scenario, scenario, scenarios
+from puma_control.report.registry import (
+    Scenario,
+    ScenarioRun,
+    Study,
+    StudyRun,
+    get_scenario,
+    get_study,
+    register,
+    scenarios,
+    studies,
+)
 
 for _module in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
-    if _module.name != "__init__":
-        importlib.import_module(f"{__name__}.{_module.name}")
+    importlib.import_module(f"{__name__}.{_module.name}")
 
-__all__ = ["Scenario", "ScenarioRun", "get_scenario", "scenario", "scenarios"]
+__all__ = [
+    "Scenario",
+    "ScenarioRun",
+    "Study",
+    "StudyRun",
+    "get_scenario",
+    "get_study",
+    "register",
+    "scenarios",
+    "studies",
+]
