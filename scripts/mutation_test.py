@@ -21,8 +21,9 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import tomllib
 from pathlib import Path
+
+import tomllib
 
 ROOT = Path(__file__).resolve().parents[1]
 COPIED = ("puma_control", "tests", "urdf", "pyproject.toml", "README.md", "notebooks", "benchmarks")
@@ -54,10 +55,22 @@ def run_group(group: dict, jobs: int) -> dict:
         _copy_repository(work)
         lines = ["[mutmut]", "source_paths="] + [f"    {path}" for path in group["source"]]
         lines += ["pytest_add_cli_args_test_selection="] + [f"    {path}" for path in group["tests"]]
-        lines += ["also_copy=", "    urdf", "    tests", "pytest_add_cli_args=", "    -q", "    -x", "    -p", "    no:cacheprovider"]
+        lines += [
+            "also_copy=",
+            "    urdf",
+            "    tests",
+            "pytest_add_cli_args=",
+            "    -q",
+            "    -x",
+            "    -p",
+            "    no:cacheprovider",
+        ]
         (work / "setup.cfg").write_text("\n".join(lines) + "\n")
         run = subprocess.run(
-            [sys.executable, "-m", "mutmut", "run", "--max-children", str(jobs)], cwd=work, capture_output=True, text=True
+            [sys.executable, "-m", "mutmut", "run", "--max-children", str(jobs)],
+            cwd=work,
+            capture_output=True,
+            text=True,
         )
         listing = subprocess.run(
             [sys.executable, "-m", "mutmut", "results", "--all", "true"], cwd=work, capture_output=True, text=True
@@ -70,7 +83,9 @@ def run_group(group: dict, jobs: int) -> dict:
         survivors = sorted(name for name, status in statuses.items() if status == "survived")
         diffs = {}
         for name in survivors:
-            shown = subprocess.run([sys.executable, "-m", "mutmut", "show", name], cwd=work, capture_output=True, text=True)
+            shown = subprocess.run(
+                [sys.executable, "-m", "mutmut", "show", name], cwd=work, capture_output=True, text=True
+            )
             diffs[name] = shown.stdout
         total = len(statuses)
         killed = sum(status in KILLED for status in statuses.values())

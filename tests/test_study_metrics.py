@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from puma_control.report.setups import joint_tracking_metrics
+from puma_control.report.setups import joint_tracking
 from puma_control.robots import load_puma
 from puma_control.simulation.result import SimulationResult
 
@@ -38,7 +38,7 @@ def test_joint_and_cartesian_errors_are_measured_against_the_desired_path():
     q_desired = np.array([0.0, 0.8, -2.4]) + 0.2 * np.sin(2 * np.pi * t)[:, None] * np.array([1.0, 0.5, -0.5])
     offset = np.array([0.01, -0.02, 0.005])  # [rad], constant
     run = synthetic_run(t, q_desired + offset, model, telemetry={"q_desired": q_desired})
-    metrics = joint_tracking_metrics(run, model)
+    metrics = joint_tracking(run, model)
     np.testing.assert_allclose(metrics.rms_error_joint_rad, np.abs(offset), rtol=1e-9)
     np.testing.assert_allclose(metrics.max_error_joint_rad, np.abs(offset), rtol=1e-9)
     assert metrics.rms_error_joints_rad == pytest.approx(np.sqrt(np.mean(offset**2)), rel=1e-9)

@@ -8,26 +8,42 @@ notebook displays the returned figure.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
 
 from puma_control.simulation.result import SimulationResult
 
-DESIRED_STYLE = {"color": "tab:green", "linestyle": "--", "linewidth": 1.6}
+DESIRED_STYLE: dict[str, Any] = {"color": "tab:green", "linestyle": "--", "linewidth": 1.6}
 """Desired signals are green dashed throughout, as in the source report."""
 
 
 def stacked_axes(count: int, height: float = 2.2, width: float = 8.0, sharex: bool = True):
-    """A figure with ``count`` panels stacked vertically, sharing the time axis;
-    ``height`` and ``width`` in [inch] (height per panel)."""
+    """A figure with ``count`` panels stacked vertically.
+
+    Args:
+        count: Number of panels.
+        height: Height per panel, in [inch].
+        width: Figure width, in [inch].
+        sharex: Share the x (time) axis.
+
+    Returns:
+        ``(figure, axes)``.
+    """
     figure = Figure(figsize=(width, height * count + 0.6), layout="constrained")
     axes = figure.subplots(count, 1, sharex=sharex, squeeze=False)[:, 0]
     return figure, axes
 
 
 def joint_tracking_figure(result: SimulationResult, title: str, *, desired_key: str = "q_desired") -> Figure:
-    """Measured and desired joint positions, one panel per joint, in [deg]."""
+    """Measured and desired joint positions, one panel per joint, in [deg].
+
+    Args:
+        result: A joint-space run.
+        title: Figure title.
+        desired_key: Telemetry key of the desired joint positions.
+    """
     q_desired = result.telemetry[desired_key]
     figure, axes = stacked_axes(result.q.shape[1])
     for j, axis in enumerate(axes):
@@ -42,7 +58,13 @@ def joint_tracking_figure(result: SimulationResult, title: str, *, desired_key: 
 
 
 def joint_error_figure(results: Mapping[str, SimulationResult], title: str, *, error_key: str = "q_error") -> Figure:
-    """Joint tracking errors ``q - q_d`` of several runs, one panel per joint, in [mrad]."""
+    """Joint tracking errors ``q - q_d`` of several runs, one panel per joint, in [mrad].
+
+    Args:
+        results: Label -> run.
+        title: Figure title.
+        error_key: Telemetry key of the joint errors.
+    """
     first = next(iter(results.values()))
     figure, axes = stacked_axes(first.q.shape[1])
     for label, result in results.items():
@@ -58,7 +80,13 @@ def joint_error_figure(results: Mapping[str, SimulationResult], title: str, *, e
 
 
 def cartesian_path_figure(desired: np.ndarray, actual: Mapping[str, np.ndarray], title: str) -> Figure:
-    """Desired (green) and actual end-effector paths in 3-D, world axes, in [m]."""
+    """Desired (green) and actual end-effector paths in 3-D, world axes, in [m].
+
+    Args:
+        desired: Desired path, in [m], shape (N, 3).
+        actual: Label -> path, in [m], shape (N, 3).
+        title: Figure title.
+    """
     figure = Figure(figsize=(7.0, 6.0), layout="constrained")
     axis = figure.add_subplot(projection="3d")
     axis.plot(*desired.T, label="desired", **DESIRED_STYLE)
@@ -80,8 +108,14 @@ def time_series_figure(
     *,
     desired: Sequence[np.ndarray | None] | None = None,
 ) -> Figure:
-    """Generic stacked panels: each ``(ylabel, {label: signal})`` against time ``t`` [s];
-    an optional desired signal per panel is drawn green dashed."""
+    """Generic stacked panels against time, an optional desired signal per panel green dashed.
+
+    Args:
+        t: Sample times, in [s], shape (N,).
+        panels: Per panel ``(ylabel, {label: signal})``, signals of shape (N,).
+        title: Figure title.
+        desired: Per panel a desired signal (N,) or None.
+    """
     figure, axes = stacked_axes(len(panels))
     for index, (axis, (ylabel, signals)) in enumerate(zip(axes, panels, strict=False)):
         for label, signal in signals.items():

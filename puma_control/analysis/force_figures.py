@@ -90,7 +90,14 @@ def step_comparison_figure(
     final: float | None = None,
     ylabel: str = "x [mm]",
 ) -> Figure:
-    """Several step responses on one axis: label -> ``(t [s], y)``; the final value dashed."""
+    """Several step responses on one axis; the final value dashed.
+
+    Args:
+        responses: Label -> ``(t [s], y)``.
+        title: Figure title.
+        final: The static value, drawn dashed.
+        ylabel: y-axis label.
+    """
     figure = Figure(figsize=(8.0, 4.2), layout="constrained")
     axis = figure.add_subplot()
     for label, (t, y) in responses.items():
@@ -107,7 +114,13 @@ def step_comparison_figure(
 
 def force_tracking_figure(results: Mapping[str, SimulationResult], title: str, *, axis: str = "x") -> Figure:
     """Measured contact force (the force the tool applies, world axes) along one axis for
-    several runs, with the first run's desired force (telemetry ``force_desired``) dashed."""
+    several runs, with the first run's desired force (telemetry ``force_desired``) dashed.
+
+    Args:
+        results: Label -> run.
+        title: Figure title.
+        axis: ``"x"``, ``"y"`` or ``"z"``.
+    """
     column = _AXES[axis]
     first = next(iter(results.values()))
     figure, ax = _single(title)
@@ -125,7 +138,14 @@ def normalised_errors_figure(
 ) -> Figure:
     """Force error ``f_d - f`` along ``force_axis`` and position error ``p - p_d`` along
     ``position_axis``, each divided by its largest magnitude, on one plot (the report's
-    Fig. 36): out-of-phase curves show the two loops fighting."""
+    Fig. 36): out-of-phase curves show the two loops fighting.
+
+    Args:
+        result: A hybrid run (telemetry ``force_desired``, ``p_error``).
+        title: Figure title.
+        force_axis: Axis of the force error.
+        position_axis: Axis of the position error.
+    """
     force_error = result.telemetry["force_error"][:, _AXES[force_axis]]
     position_error = result.telemetry["p_error"][:, _AXES[position_axis]]
     figure, ax = _single(title)
@@ -142,7 +162,13 @@ def normalised_errors_figure(
 
 def filter_states_figure(result: SimulationResult, title: str, *, axis: str = "x") -> Figure:
     """The parallel controller's force-filter states along one axis: ``p_f`` [mm],
-    ``p_f'`` [mm/s], ``p_f''`` [mm/s^2] (telemetry ``filter_*``)."""
+    ``p_f'`` [mm/s], ``p_f''`` [mm/s^2] (telemetry ``filter_*``).
+
+    Args:
+        result: A parallel run.
+        title: Figure title.
+        axis: ``"x"``, ``"y"`` or ``"z"``.
+    """
     column = _AXES[axis]
     panels = [
         (f"p_f {axis} [mm]", {"position": 1e3 * result.telemetry["filter_position"][:, column]}),
@@ -154,7 +180,14 @@ def filter_states_figure(result: SimulationResult, title: str, *, axis: str = "x
 
 def joint_deviation_figure(t: np.ndarray, q: np.ndarray, q_desired: np.ndarray, title: str) -> Figure:
     """Measured and desired joint positions, one panel per joint, in [deg]; the desired ones
-    (green dashed) are, for a task-space reference, its inverse kinematics."""
+    (green dashed) are, for a task-space reference, its inverse kinematics.
+
+    Args:
+        t: Sample times, in [s], shape (N,).
+        q: Measured joint positions, in [rad], shape (N, nq).
+        q_desired: Desired joint positions, in [rad], shape (N, nq).
+        title: Figure title.
+    """
     panels = [(f"q{j + 1} [deg]", {"measured": np.degrees(q[:, j])}) for j in range(q.shape[1])]
     desired = [np.degrees(q_desired[:, j]) for j in range(q.shape[1])]
     return time_series_figure(t, panels, title, desired=desired)
@@ -168,8 +201,17 @@ def stability_sweep_figure(
     xlabel: str = "K_df [N s/m]",
     ylabel: str = "late oscillation [N]",
 ) -> Figure:
-    """A gain sweep: label -> ``(gains, measure, stable)``; stable runs as filled dots,
-    unstable ones as crosses; thresholds as vertical lines."""
+    """A gain sweep: stable runs as filled dots, unstable ones as crosses, thresholds as
+    vertical lines.
+
+    Args:
+        sweeps: Label -> ``(gains, measure, stable)``, arrays of one length (gains in the
+            x axis' unit, the measure in the y axis', stable as bools).
+        title: Figure title.
+        thresholds: Label -> threshold gain, drawn as a vertical line.
+        xlabel: x-axis label.
+        ylabel: y-axis label.
+    """
     figure, ax = _single(title, xlabel=xlabel)
     colours = {label: f"C{index}" for index, label in enumerate(sweeps)}
     for label, (gains, measure, stable) in sweeps.items():

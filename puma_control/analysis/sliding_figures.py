@@ -104,7 +104,13 @@ def parameter_estimate_figure(
 
 def lyapunov_figure(t: np.ndarray, values: Mapping[str, np.ndarray], title: str) -> Figure:
     """Lyapunov functions V(t) of several runs, in [J], each relative to its start
-    (``V(t) - V(0)``), which the theory says never rises."""
+    (``V(t) - V(0)``), which the theory says never rises.
+
+    Args:
+        t: Sample times, in [s], shape (N,).
+        values: Label -> V along the run, in [J], shape (N,).
+        title: Figure title.
+    """
     figure, axes = stacked_axes(1, height=3.0)
     for label, value in values.items():
         axes[0].plot(t, value - value[0], label=label)
@@ -144,7 +150,14 @@ def bound_surface_figure(
 
 
 def joint_comparison_figure(t: np.ndarray, q_desired: np.ndarray, runs: Mapping[str, np.ndarray], title: str) -> Figure:
-    """Joint positions of several runs against the desired ones (green dashed), in [deg]."""
+    """Joint positions of several runs against the desired ones (green dashed), in [deg].
+
+    Args:
+        t: Sample times, in [s], shape (N,).
+        q_desired: Desired joint positions, in [rad], shape (N, nq).
+        runs: Label -> joint positions, in [rad], shape (N, nq).
+        title: Figure title.
+    """
     figure, axes = stacked_axes(q_desired.shape[1])
     for j, axis in enumerate(axes):
         for label, q in runs.items():

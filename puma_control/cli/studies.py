@@ -50,7 +50,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def register(sub) -> None:
-    """Add the ``list`` and ``run`` commands to the sub-parsers ``sub``."""
+    """Add the ``list`` and ``run`` commands to the sub-parsers ``sub``.
+
+    Args:
+        sub: The ``add_subparsers`` object of the ``puma-control`` parser.
+    """
     listing = sub.add_parser("list", help="list the scenarios")
     listing.set_defaults(handler=_cmd_list)
     run = sub.add_parser("run", help="run scenarios and save results, metrics (and figures with --plot)")

@@ -176,14 +176,9 @@ def register(study: Study) -> Study:
     return study
 
 
-def _load_studies() -> None:
-    """Import :mod:`puma_control.report.studies`, which registers every study module."""
-    import puma_control.report.studies  # noqa: F401
-
-
 def studies() -> dict[str, Study]:
-    """All registered studies, by name, in the report's order."""
-    _load_studies()
+    """All registered studies, by name, in the report's order (importing
+    :mod:`puma_control.report`, or its ``studies`` package, registers every study)."""
     return {study.name: study for study in sorted(_REGISTRY.values(), key=lambda s: (s.order, s.name))}
 
 
@@ -196,7 +191,6 @@ def get_study(name: str) -> Study:
     Raises:
         UnknownNameError: No such study; the message lists the known ones.
     """
-    _load_studies()
     try:
         return _REGISTRY[name]
     except KeyError:

@@ -12,10 +12,11 @@ from typing import Any
 
 from puma_control.report.claims import ClaimResult, Metrics, evaluate_claims, failed_guarantees, unevaluated
 from puma_control.report.output_folder import FolderLock, clear_previous_reproduction, prepare_output_folder
-from puma_control.report.registry import all_claims, studies
+from puma_control.report.registry import all_claims
 from puma_control.report.report_tables import report_tables
 from puma_control.report.runner import StudyOutcome, check_jobs, run_studies
 from puma_control.report.schedule import longest_first, read_durations, record_durations
+from puma_control.report.studies import studies
 from puma_control.report.writer import REPORT_TITLE, Table, write_html, write_markdown
 
 

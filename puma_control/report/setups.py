@@ -74,7 +74,7 @@ class JointTrackingMetrics(StudyMetrics):
     max_error_cartesian_m: float
 
 
-def joint_tracking_metrics(result: SimulationResult, model: RobotModel) -> JointTrackingMetrics:
+def joint_tracking(result: SimulationResult, model: RobotModel) -> JointTrackingMetrics:
     """RMS and max joint errors [rad] and Cartesian errors [m] of a joint-space run.
 
     Args:
@@ -91,6 +91,17 @@ def joint_tracking_metrics(result: SimulationResult, model: RobotModel) -> Joint
         rms_error_cartesian_m=float(cartesian.rms_norm),
         max_error_cartesian_m=float(cartesian.max_norm),
     )
+
+
+def joint_tracking_metrics(result: SimulationResult, model: RobotModel, prefix: str = "") -> dict[str, float]:
+    """:func:`joint_tracking` as a flat dict (``rms_error_joint1_rad``, ...), each key prefixed.
+
+    Args:
+        result: The run; its telemetry holds ``q_desired``.
+        model: The plant (its kinematics give the desired end-effector path).
+        prefix: Prepended to every key.
+    """
+    return {prefix + key: value for key, value in joint_tracking(result, model).flat().items()}
 
 
 def timed(function: Callable[[], T]) -> tuple[T, float]:

@@ -29,7 +29,11 @@ class Table:
 
 
 def figure_label(stem: str) -> str:
-    """``"fig07_adaptive"`` -> ``"Fig. 7"``; other stems are additional figures."""
+    """``"fig07_adaptive"`` -> ``"Fig. 7"``; other stems are additional figures.
+
+    Args:
+        stem: A figure's file stem.
+    """
     match = _FIGURE_NUMBER.match(stem)
     return f"Fig. {int(match.group(1))}" if match else "Additional"
 
@@ -40,13 +44,21 @@ def _figure_sort_key(stem: str) -> tuple[int, str]:
 
 
 def all_figures(outcomes: Sequence[StudyOutcome]) -> list[tuple[str, str, str]]:
-    """Every figure as ``(stem, path, caption)``, in the report's order."""
+    """Every figure as ``(stem, path, caption)``, in the report's order.
+
+    Args:
+        outcomes: The studies' outcomes.
+    """
     figures = [(stem, path, caption) for o in outcomes for stem, (path, caption) in o.figures.items()]
     return sorted(figures, key=lambda item: _figure_sort_key(item[0]))
 
 
 def claims_rows(results: Sequence[ClaimResult]) -> list[list[str]]:
-    """The claims table's rows: key, where, claim, report, ours, condition, status, reason."""
+    """The claims table's rows: key, where, claim, report, ours, condition, status, reason.
+
+    Args:
+        results: The evaluated claims.
+    """
     rows = []
     for result in results:
         claim, verdict = result.claim, result.verdict
@@ -99,7 +111,16 @@ def write_markdown(
     tables: Sequence[Table],
     outcomes: Sequence[StudyOutcome],
 ) -> Path:
-    """The report as Markdown, figures linked relative to ``path``."""
+    """The report as Markdown, figures linked relative to ``path``.
+
+    Args:
+        path: File to write.
+        title: The report's title.
+        preamble: Lines under the title.
+        claims: The evaluated claims.
+        tables: Extra tables.
+        outcomes: The studies' outcomes (notes, metrics, figures).
+    """
     parts = [
         f"# {title}",
         "",
@@ -168,7 +189,16 @@ def write_html(
     tables: Sequence[Table],
     outcomes: Sequence[StudyOutcome],
 ) -> Path:
-    """The report as one HTML file with every figure embedded."""
+    """The report as one HTML file with every figure embedded.
+
+    Args:
+        path: File to write.
+        title: The report's title.
+        preamble: Lines under the title.
+        claims: The evaluated claims.
+        tables: Extra tables.
+        outcomes: The studies' outcomes (notes, metrics, figures).
+    """
     body = [f"<h1>{html.escape(title)}</h1>"]
     body += [f"<p>{html.escape(line)}</p>" for line in preamble if line]
     body += ["<h2>Claims of the source report</h2>", _html_table(CLAIMS_HEADER, claims_rows(claims), status_column=6)]

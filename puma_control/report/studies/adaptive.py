@@ -36,7 +36,7 @@ from puma_control.controllers.sliding_adaptive import SlidingAdaptive
 from puma_control.model.base_parameters import base_parameters
 from puma_control.model.protocol import RobotModel
 from puma_control.report.defaults import DT, joint_run_duration
-from puma_control.report.setups import JointTrackingMetrics, joint_tracking_metrics, report_joint_trajectory, timed
+from puma_control.report.setups import JointTrackingMetrics, joint_tracking, report_joint_trajectory, timed
 from puma_control.report.typed_metrics import StudyMetrics, inline
 from puma_control.robots.puma560 import load_puma
 from puma_control.simulation.result import SimulationResult
@@ -147,7 +147,7 @@ def adaptive_run_metrics(
         errors.append(float(100.0 * np.linalg.norm(estimate - truth) / np.linalg.norm(truth)))
     result.metadata["true_parameters"] = [float(v) for v in plant.parameters()]
     return AdaptiveRunMetrics(
-        tracking=joint_tracking_metrics(result, plant),
+        tracking=joint_tracking(result, plant),
         lyapunov_initial_J=float(lyapunov[0]),
         lyapunov_final_J=float(lyapunov[-1]),
         lyapunov_max_rise_J=largest_rise(lyapunov),

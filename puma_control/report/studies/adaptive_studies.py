@@ -8,7 +8,7 @@ from puma_control.analysis.figures import joint_error_figure, joint_tracking_fig
 from puma_control.analysis.sliding_figures import lyapunov_figure, parameter_estimate_figure
 from puma_control.report.prose import render_notes
 from puma_control.report.registry import Results, Study, StudyRun, register
-from puma_control.report.setups import joint_tracking_metrics
+from puma_control.report.setups import joint_tracking
 from puma_control.report.studies.adaptive import (
     P_HIGH,
     P_LOW,
@@ -32,7 +32,7 @@ def _simulate(gain: float, payload: float, quick: bool) -> tuple[AdaptiveMetrics
     result, plant, controller, wall = run_adaptive(gain, payload=payload, quick=quick)
     run = adaptive_run_metrics(result, plant, controller)
     ct, _, ct_wall = run_computed_torque("true", payload=payload, quick=quick)
-    metrics = AdaptiveMetrics(**{**run.__dict__, "ct": joint_tracking_metrics(ct, plant)})
+    metrics = AdaptiveMetrics(**{**run.__dict__, "ct": joint_tracking(ct, plant)})
     return metrics, {"main": result, "computed_torque": ct}, wall + ct_wall
 
 

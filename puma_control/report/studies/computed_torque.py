@@ -21,7 +21,7 @@ from puma_control.report.registry import Results, Study, StudyRun, register
 from puma_control.report.setups import (
     JointTrackingMetrics,
     desired_ee_path,
-    joint_tracking_metrics,
+    joint_tracking,
     report_joint_trajectory,
     timed,
 )
@@ -67,7 +67,7 @@ def run_computed_torque(
 
 def _simulate(plant_variant: str, payload: float, quick: bool) -> StudyRun:
     result, plant, wall = run_computed_torque(plant_variant, payload=payload, quick=quick)
-    return StudyRun({"main": result}, joint_tracking_metrics(result, plant), wall)
+    return StudyRun({"main": result}, joint_tracking(result, plant), wall)
 
 
 def simulate_matched(quick: bool) -> StudyRun:

@@ -16,7 +16,7 @@ from puma_control.report.registry import Results, Study, StudyRun, register
 from puma_control.report.setups import (
     JointTrackingMetrics,
     desired_ee_path,
-    joint_tracking_metrics,
+    joint_tracking,
     report_joint_trajectory,
 )
 from puma_control.report.studies.robust import (
@@ -74,9 +74,9 @@ def simulate(quick: bool) -> StudyRun:
     s = sliding_variable(ct, report_joint_trajectory())
     ct.telemetry["s"] = s
     metrics = CtDisturbedMetrics(
-        tracking=joint_tracking_metrics(ct, plant),
+        tracking=joint_tracking(ct, plant),
         layer=layer_metrics(ct.t, s, phi),
-        robust=joint_tracking_metrics(robust, plant),
+        robust=joint_tracking(robust, plant),
         q3_min_deg=float(np.degrees(ct.q[:, 2].min())),
         q3_lower_limit_deg=float(np.degrees(plant.lower_position_limit[2])),
         joints_beyond_limits_count=float(len(_beyond_limits(ct, plant))),

@@ -112,6 +112,12 @@ def run_hybrid_force(
     return result, wall_time
 
 
+PEAK_TO_PEAK_WINDOW_S = (0.25, 1.25)
+"""Window after engagement of the force's peak-to-peak, in [s]."""
+STEADY_WINDOW_S = 0.5
+"""Final window of the steady-state force error, in [s]."""
+
+
 def hybrid_metrics(result: SimulationResult) -> HybridRunMetrics:
     """Contact and engagement times, engagements, the force's peak-to-peak 0.25-1.25 s after
     engagement, its decay rate, settling time (2 %), steady-state error (last 0.5 s), the
@@ -125,11 +131,12 @@ def hybrid_metrics(result: SimulationResult) -> HybridRunMetrics:
     engaged = result.telemetry["engaged"] > 0.5
     contact = result.environment["spring_wall.in_contact"] > 0.5
     t_engage = float(t[np.argmax(engaged)]) if engaged.any() else float("nan")
-    window = (t >= t_engage + 0.25) & (t <= t_engage + 1.25)
+    start, end = PEAK_TO_PEAK_WINDOW_S
+    window = (t >= t_engage + start) & (t <= t_engage + end)
     error = DESIRED_FORCE - force
     outside = np.flatnonzero(np.abs(error) > 0.02 * DESIRED_FORCE)
     settled = float(t[outside[-1] + 1] - t_engage) if outside.size and outside[-1] + 1 < t.size else float("nan")
-    late = t >= t_engage + 0.25
+    late = t >= t_engage + start
     return HybridRunMetrics(
         first_contact_s=float(t[np.argmax(contact)]) if contact.any() else float("nan"),
         engaged_s=t_engage,
@@ -137,7 +144,7 @@ def hybrid_metrics(result: SimulationResult) -> HybridRunMetrics:
         force_peak_to_peak_N=float(np.ptp(force[window])),
         force_decay_rate_per_s=decay_rate(t, error, t_engage + 0.3, t_engage + 2.0),
         force_settling_time_s=settled,
-        steady_state_force_error_N=float(np.mean(error[t >= t[-1] - 0.5])),
+        steady_state_force_error_N=float(np.mean(error[t >= t[-1] - STEADY_WINDOW_S])),
         z_position_error_peak_mm=float(1e3 * np.abs(result.telemetry["p_error"][t >= t_engage, 2]).max()),
         # Report Fig. 36: z_d - z against f_d - f (180 degrees: "out of phase").
         force_z_error_phase_deg=phase_deg(error[late], -result.telemetry["p_error"][late, 2]),
@@ -244,6 +251,9 @@ def notes(metrics: HybridMetrics) -> list[str]:
         "report_1000": f"{REPORT_VALUES['steady_state_error_kdf1000_N']:g}",
         "report_force": f"{REPORT_VALUES['steady_state_error_kdf100_N'] * (1 + kf):.1f}",
         "desired": f"{DESIRED_FORCE:g}",
+        "window_start": f"{PEAK_TO_PEAK_WINDOW_S[0]:g}",
+        "window_end": f"{PEAK_TO_PEAK_WINDOW_S[1]:g}",
+        "tail": f"{STEADY_WINDOW_S:g}",
     }
     return render_notes("hybrid_force", values)
 

@@ -28,13 +28,9 @@ from matplotlib.figure import Figure
 
 from puma_control.errors import InvalidInputError
 from puma_control.report.studies.force_control import DT, force_study_setup
-from puma_control.report.studies.hybrid_force import (
-    GAINS,
-    contact_mass,
-    find_kdf_threshold,
-    normal_loop_threshold,
-    probe_stability,
-)
+from puma_control.report.studies.hybrid_force import GAINS
+from puma_control.report.studies.hybrid_loop import contact_mass, normal_loop_threshold
+from puma_control.report.studies.hybrid_stability import find_kdf_threshold, probe_stability
 
 DEFAULTS: dict[str, Any] = {"control_period": DT, "plant": "true", "ratio": 1.05, "duration": 3.0}
 """Parameters of :func:`kdf_boundary_point`: control period [s], plant variant, bisection

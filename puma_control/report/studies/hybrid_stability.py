@@ -21,6 +21,8 @@ OSCILLATION_WINDOW = 0.25
 """Window of the oscillation measure, in [s]."""
 OSCILLATION_FLOOR = 0.01
 """Oscillation measure [N] below which a run counts as settled."""
+EARLIER_BY_S = 0.5
+"""How much earlier the oscillation the late one is compared with is measured, in [s]."""
 DECAY_REQUIRED = 0.8
 """A run is stable if its late oscillation is below ``DECAY_REQUIRED`` times the one 0.5 s
 earlier (or below the floor)."""
@@ -57,7 +59,14 @@ def probe_stability(
     """Run the hybrid study with ``kdf`` and judge stability: unstable if the run diverges or
     the force oscillation (:func:`oscillation`) over the last 0.25 s is neither below
     ``OSCILLATION_FLOOR`` nor below ``DECAY_REQUIRED`` times the one 0.5 s earlier (a
-    sustained or growing oscillation; a contact lost and regained keeps it up)."""
+    sustained or growing oscillation; a contact lost and regained keeps it up).
+
+    Args:
+        plant_variant: ``"true"`` or ``"planar"``.
+        kdf: Force damping, in [N s/m].
+        control_period: Controller period, in [s].
+        duration: Run length, in [s].
+    """
     started = time.perf_counter()
     try:
         result, wall_time = run_hybrid_force(plant_variant, kdf, duration=duration, control_period=control_period)
@@ -68,7 +77,7 @@ def probe_stability(
         )
     force = result.contact_force @ PUSH_DIRECTION
     late = oscillation(result.t, force, duration, OSCILLATION_WINDOW)
-    earlier = oscillation(result.t, force, duration - 0.5, OSCILLATION_WINDOW)
+    earlier = oscillation(result.t, force, duration - EARLIER_BY_S, OSCILLATION_WINDOW)
     stable = late <= OSCILLATION_FLOOR or late <= DECAY_REQUIRED * earlier
     return StabilityProbe(
         kdf, bool(stable), late, earlier, False, float(result.telemetry["engagements"][-1]), wall_time, result

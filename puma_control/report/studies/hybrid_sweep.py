@@ -21,6 +21,7 @@ from puma_control.report.studies.hybrid_force_claims import KDF_RANGE
 from puma_control.report.studies.hybrid_loop import contact_mass, normal_loop_threshold
 from puma_control.report.studies.hybrid_stability import (
     DECAY_REQUIRED,
+    EARLIER_BY_S,
     OSCILLATION_FLOOR,
     OSCILLATION_WINDOW,
     SWEEP_DURATION,
@@ -186,6 +187,7 @@ def notes(metrics: SweepMetrics) -> list[str]:
         "window": f"{OSCILLATION_WINDOW:g}",
         "floor": f"{OSCILLATION_FLOOR:g}",
         "decay": f"{DECAY_REQUIRED:g}",
+        "earlier": f"{EARLIER_BY_S:g}",
         "planar": f"{m.kdf_threshold_planar_1ms_Ns_per_m:.0f}",
         "slow": f"{m.kdf_threshold_true_2ms_Ns_per_m:.0f}",
         "slow_linear": f"{m.kdf_threshold_linear_model_2ms_Ns_per_m:.0f}",

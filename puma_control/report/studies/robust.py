@@ -43,7 +43,7 @@ from puma_control.environment.wrench import AppliedWrench
 from puma_control.model.disturbance_bound import EndEffectorForceBound, maximum_bound
 from puma_control.model.protocol import RobotModel
 from puma_control.report.defaults import DT, joint_run_duration
-from puma_control.report.setups import JointTrackingMetrics, joint_tracking_metrics, report_joint_trajectory, timed
+from puma_control.report.setups import JointTrackingMetrics, joint_tracking, report_joint_trajectory, timed
 from puma_control.report.studies.computed_torque import KD, KP
 from puma_control.report.typed_metrics import StudyMetrics, inline
 from puma_control.robots.puma560 import load_puma
@@ -239,7 +239,7 @@ def robust_run(
     values = constant_bound()[0]
     peak = disturbance_peak(result, plant, force)
     metrics = RobustRunMetrics(
-        tracking=joint_tracking_metrics(result, plant),
+        tracking=joint_tracking(result, plant),
         layer=layer_metrics(result.t, result.telemetry["s"], result.telemetry["phi"]),
         constant_bound_joint_rad_per_s2=tuple(float(v) for v in values),
         peak_disturbance_over_bound_joint_ratio=tuple(float(p / v) for p, v in zip(peak, values, strict=True)),

@@ -11,7 +11,7 @@ from puma_control.analysis.figures import time_series_figure
 from puma_control.analysis.sliding_figures import sliding_surface_figure
 from puma_control.report.prose import joined, render_notes
 from puma_control.report.registry import Results, Study, StudyRun, register
-from puma_control.report.setups import joint_tracking_metrics
+from puma_control.report.setups import joint_tracking
 from puma_control.report.studies.robust import SETUP, run_robust
 from puma_control.report.typed_metrics import StudyMetrics
 from puma_control.simulation.result import SimulationResult
@@ -74,8 +74,8 @@ def simulate(quick: bool) -> StudyRun:
     sign, plant, wall = run_robust(150.0, switching="sign", quick=quick)
     sat, _, sat_wall = run_robust(150.0, switching="sat", quick=quick)
     metrics = SignMetrics(
-        sign=switching_metrics(sign, joint_tracking_metrics(sign, plant).rms_error_joints_rad),
-        sat=switching_metrics(sat, joint_tracking_metrics(sat, plant).rms_error_joints_rad),
+        sign=switching_metrics(sign, joint_tracking(sign, plant).rms_error_joints_rad),
+        sat=switching_metrics(sat, joint_tracking(sat, plant).rms_error_joints_rad),
     )
     return StudyRun({"main": sign, "sat": sat}, metrics, wall + sat_wall)
 
