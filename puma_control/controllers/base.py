@@ -58,11 +58,21 @@ class Controller(Protocol):
     """A discrete-time joint-torque controller."""
 
     def reset(self, t0: float, measurement: Measurement) -> None:
-        """Start (or restart) at time ``t0`` [s] from ``measurement``."""
+        """Start (or restart) at time ``t0`` from ``measurement``.
+
+        Args:
+            t0: Start time, in [s].
+            measurement: The state at ``t0``.
+        """
         ...
 
     def update(self, t: float, measurement: Measurement) -> np.ndarray:
-        """Joint torques to apply until the next call, in [N m], shape (nv,)."""
+        """Joint torques to apply until the next call, in [N m], shape (nv,).
+
+        Args:
+            t: Time, in [s].
+            measurement: What the controller measures at ``t``.
+        """
         ...
 
 

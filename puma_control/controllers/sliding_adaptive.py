@@ -224,7 +224,11 @@ class SlidingAdaptive(JointSpaceController):
 
     def true_estimate_of(self, parameters: np.ndarray) -> np.ndarray:
         """What â converges to for a plant with standard parameters ``parameters``: the
-        parameters themselves, or their base combination."""
+        parameters themselves, or their base combination.
+
+        Args:
+            parameters: The plant's standard inertial parameters, shape (10 nbodies,).
+        """
         values = as_vector(parameters, self.model_parameters.shape[0], "parameters")
         return values.copy() if self.base is None else self.base.from_standard(values)
 

@@ -368,7 +368,12 @@ class PinocchioModel:
         return pin.computeFrameJacobian(self._model, self._data, self._q(q), frame_id, _LWA)
 
     def frame_pose_and_jacobian(self, q: np.ndarray, frame: str | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`frame_pose` and :meth:`frame_jacobian` from one kinematics pass."""
+        """:meth:`frame_pose` and :meth:`frame_jacobian` from one kinematics pass.
+
+        Args:
+            q: Joint positions, in [rad] (or [m]), shape (nq,).
+            frame: Frame name (default: :attr:`ee_frame`).
+        """
         frame_id = self._frame_id(frame)
         jacobian = pin.computeFrameJacobian(self._model, self._data, self._q(q), frame_id, _LWA)
         return self._data.oMf[frame_id].homogeneous, jacobian  # the call updated oMf[frame_id]

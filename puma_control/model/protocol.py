@@ -82,24 +82,48 @@ class RobotModel(Protocol):
         ...
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
-        """Joint-space inertia matrix H(q), full and symmetric, in [kg m^2], shape (nv, nv)."""
+        """Joint-space inertia matrix H(q), full and symmetric, in [kg m^2], shape (nv, nv).
+
+        Args:
+            q: Joint positions, in [rad] (or [m]), shape (nq,).
+        """
         ...
 
     def coriolis_matrix(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Christoffel-consistent Coriolis matrix C(q, v), so that dH/dt - 2C is
-        skew-symmetric, shape (nv, nv)."""
+        skew-symmetric, shape (nv, nv).
+
+        Args:
+            q: Joint positions, in [rad] (or [m]), shape (nq,).
+            v: Joint velocities, in [rad/s] (or [m/s]), shape (nv,).
+        """
         ...
 
     def gravity(self, q: np.ndarray) -> np.ndarray:
-        """Generalized gravity torques g(q), in [N m], shape (nv,)."""
+        """Generalized gravity torques g(q), in [N m], shape (nv,).
+
+        Args:
+            q: Joint positions, in [rad] (or [m]), shape (nq,).
+        """
         ...
 
     def nonlinear_effects(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
-        """C(q, v) v + g(q), in [N m], shape (nv,)."""
+        """C(q, v) v + g(q), in [N m], shape (nv,).
+
+        Args:
+            q: Joint positions, in [rad] (or [m]), shape (nq,).
+            v: Joint velocities, in [rad/s] (or [m/s]), shape (nv,).
+        """
         ...
 
     def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
-        """Joint torques H a + C v + g (RNEA), in [N m], shape (nv,)."""
+        """Joint torques H a + C v + g (RNEA), in [N m], shape (nv,).
+
+        Args:
+            q: Joint positions, in [rad] (or [m]), shape (nq,).
+            v: Joint velocities, in [rad/s] (or [m/s]), shape (nv,).
+            a: Joint accelerations, in [rad/s^2] (or [m/s^2]), shape (nv,).
+        """
         ...
 
     def forward_dynamics(
@@ -123,30 +147,63 @@ class RobotModel(Protocol):
         ...
 
     def frame_pose(self, q: np.ndarray, frame: str | None = None) -> np.ndarray:
-        """Homogeneous transform frame -> world, shape (4, 4), translation in [m]."""
+        """Homogeneous transform frame -> world, shape (4, 4), translation in [m].
+
+        Args:
+            q: Joint positions, in [rad] (or [m]), shape (nq,).
+            frame: Frame name (default: the model's end-effector frame).
+        """
         ...
 
     def frame_position(self, q: np.ndarray, frame: str | None = None) -> np.ndarray:
-        """Origin of the frame in world coordinates, in [m], shape (3,)."""
+        """Origin of the frame in world coordinates, in [m], shape (3,).
+
+        Args:
+            q: Joint positions, in [rad] (or [m]), shape (nq,).
+            frame: Frame name (default: the model's end-effector frame).
+        """
         ...
 
     def frame_velocity(self, q: np.ndarray, v: np.ndarray, frame: str | None = None) -> np.ndarray:
         """``[linear; angular]`` velocity of the frame origin in world axes, in [m/s] and
-        [rad/s], shape (6,)."""
+        [rad/s], shape (6,).
+
+        Args:
+            q: Joint positions, in [rad] (or [m]), shape (nq,).
+            v: Joint velocities, in [rad/s] (or [m/s]), shape (nv,).
+            frame: Frame name (default: the model's end-effector frame).
+        """
         ...
 
     def frame_jacobian(self, q: np.ndarray, frame: str | None = None) -> np.ndarray:
-        """Jacobian J(q) with ``frame_velocity = J v``, world axes, shape (6, nv)."""
+        """Jacobian J(q) with ``frame_velocity = J v``, world axes, shape (6, nv).
+
+        Args:
+            q: Joint positions, in [rad] (or [m]), shape (nq,).
+            frame: Frame name (default: the model's end-effector frame).
+        """
         ...
 
     def frame_jacobian_dot_v(self, q: np.ndarray, v: np.ndarray, frame: str | None = None) -> np.ndarray:
         """Drift term dJ/dt v (the frame's classical acceleration at zero joint
-        acceleration), world axes, in [m/s^2] and [rad/s^2], shape (6,)."""
+        acceleration), world axes, in [m/s^2] and [rad/s^2], shape (6,).
+
+        Args:
+            q: Joint positions, in [rad] (or [m]), shape (nq,).
+            v: Joint velocities, in [rad/s] (or [m/s]), shape (nv,).
+            frame: Frame name (default: the model's end-effector frame).
+        """
         ...
 
     def regressor(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
         """Joint torque regressor Y with ``inverse_dynamics(q, v, a) == Y @ parameters()``,
-        shape (nv, 10 * number_of_bodies)."""
+        shape (nv, 10 * number_of_bodies).
+
+        Args:
+            q: Joint positions, in [rad] (or [m]), shape (nq,).
+            v: Joint velocities, in [rad/s] (or [m/s]), shape (nv,).
+            a: Joint accelerations, in [rad/s^2] (or [m/s^2]), shape (nv,).
+        """
         ...
 
     def parameters(self) -> np.ndarray:
@@ -156,7 +213,12 @@ class RobotModel(Protocol):
         ...
 
     def with_parameters(self, parameters: np.ndarray) -> RobotModel:
-        """A new model with the same kinematics and the given inertial parameters."""
+        """A new model with the same kinematics and the given inertial parameters.
+
+        Args:
+            parameters: Inertial parameters in the order of :meth:`parameters`, shape
+                (10 * number_of_bodies,).
+        """
         ...
 
 

@@ -64,7 +64,11 @@ class TaskSpaceDynamics:
     damped: bool
 
     def joint_torque(self, task_force: np.ndarray) -> np.ndarray:
-        """Joint torques ``J^T F`` that produce the task force ``F``, in [N m], shape (nv,)."""
+        """Joint torques ``J^T F`` that produce the task force ``F``, in [N m], shape (nv,).
+
+        Args:
+            task_force: Task force F, world axes, in [N] (and [N m]), shape (m,).
+        """
         return self.jacobian.T.dot(task_force)
 
 
