@@ -38,7 +38,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``puma-control`` command; returns the exit code."""
+    """Entry point of the ``puma-control`` command; returns the exit code (2 for a package error).
+
+    Args:
+        argv: The arguments after the program name (default: ``sys.argv[1:]``).
+    """
     args = build_parser().parse_args(argv)
     try:
         return int(args.handler(args))

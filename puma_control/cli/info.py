@@ -39,6 +39,10 @@ def _cmd_info(args: argparse.Namespace) -> int:
 
 
 def register(sub) -> None:
-    """Add the ``info`` command to the sub-parsers ``sub``."""
+    """Add the ``info`` command.
+
+    Args:
+        sub: The sub-parsers of the ``puma-control`` parser (from ``add_subparsers``).
+    """
     info = sub.add_parser("info", help="print the PUMA 560 models (both variants, 3 and 6 DOF)")
     info.set_defaults(handler=_cmd_info)

@@ -15,7 +15,11 @@ def _cmd_urdf(args: argparse.Namespace) -> int:
 
 
 def register(sub) -> None:
-    """Add the ``urdf`` command to the sub-parsers ``sub``."""
+    """Add the ``urdf`` command.
+
+    Args:
+        sub: The sub-parsers of the ``puma-control`` parser (from ``add_subparsers``).
+    """
     urdf = sub.add_parser("urdf", help="write the PUMA 560 URDF files generated from the parameter table")
     urdf.add_argument("--out", default="urdf", help="output folder (default: ./urdf)")
     urdf.set_defaults(handler=_cmd_urdf)
