@@ -38,6 +38,7 @@ class JointSpaceController:
         self.model = model
         self.reference = joint_reference(reference, model)
         self._dynamics = without_input_checks(model)  # the update checks q and v once
+        self._nq, self._nv = model.nq, model.nv  # read once: the update runs every step
         self._t_prev: float | None = None
         self._desired = np.zeros(model.nv)
         self._error = np.zeros(model.nv)
@@ -54,11 +55,13 @@ class JointSpaceController:
     def _track(self, t: float, measurement: Measurement) -> tuple[np.ndarray, np.ndarray, TrajectoryPoint, np.ndarray]:
         """Checked ``(q, v)``, the reference at ``t`` and the error ``e = q - q_d`` (kept for
         the telemetry)."""
-        model = self.model
-        q = as_vector(measurement.q, model.nq, "measurement.q")
-        v = as_vector(measurement.v, model.nv, "measurement.v")
+        q = as_vector(measurement.q, self._nq, "measurement.q")
+        v = as_vector(measurement.v, self._nv, "measurement.v")
         desired = self.reference.evaluate(t)
-        error = tracking_error(model, q, desired.position)  # q - q_d; wrapped for continuous joints
+        if self._nq == self._nv:
+            error = q - desired.position
+        else:  # wrapped for continuous joints
+            error = tracking_error(self.model, q, desired.position)
         self._desired, self._error = desired.position, error
         return q, v, desired, error
 
