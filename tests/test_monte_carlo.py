@@ -36,7 +36,7 @@ def test_fractions_count_the_plants_and_give_a_wilson_interval():
     assert fraction.plants == 60 and fraction.held == int((masses > NOMINAL_MASS).sum())
     assert fraction.low < 0.5 < fraction.high  # uniform mass factors: heavier half of the time
     assert 0.0 < fraction.low < fraction.fraction < fraction.high < 1.0
-    assert "| X1 |" in markdown_table([fraction], {"X1": True})
+    assert "| X1 | Fig. 0 | 1 kg |" in markdown_table([fraction], {"X1": ("Fig. 0", "1 kg")})
     # The nominal plant (plant = -1) is not a draw.
     nominal = claims_point({"plant": -1}, 0, claims=(HEAVIER,))
     assert nominal["X1_mass_kg"] == pytest.approx(NOMINAL_MASS) and nominal["X1_holds"] == 0.0
@@ -58,3 +58,14 @@ def test_c19_displacement_is_exact_on_the_true_plant_and_moves_with_gravity_erro
     plant = sample_plant(load_puma("true"), 5)
     assert abs(wall_displacement_mm(plant) - 200.0) > 1.0
     assert np.isfinite(plant.parameters()).all()
+
+
+def test_every_monte_carlo_claim_is_a_claim_of_the_claims_table():
+    from puma_control.report.registry import all_claims
+    from puma_control.report.studies.claims_monte_carlo import MISMATCH_CLAIMS
+
+    registered = {claim.key: claim for claim in all_claims()}
+    for claim in MISMATCH_CLAIMS:
+        assert claim.key in registered
+        # Not guaranteed by the theory: these are the claims that depend on the plant.
+        assert not registered[claim.key].guaranteed

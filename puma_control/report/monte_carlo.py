@@ -128,19 +128,22 @@ def claim_fractions(
     return fractions
 
 
-def markdown_table(fractions: Sequence[ClaimFraction], nominal: Mapping[str, bool] | None = None) -> str:
+def markdown_table(
+    fractions: Sequence[ClaimFraction], report_values: Mapping[str, tuple[str, str]] | None = None
+) -> str:
     """The Monte Carlo section's table in Markdown.
 
     Args:
         fractions: From :func:`claim_fractions`.
-        nominal: Claim key -> whether it holds on the true plant (a column if given).
+        report_values: Claim key -> (where the report makes it, the report's value), from the
+            claims table's :class:`~puma_control.report.claims.Claim` of the same key.
     """
-    header = "| claim | statement | condition | true plant | holds on | fraction | 95 % interval (Wilson) |"
-    lines = [header, "|---|---|---|---|---|---|---|"]
+    header = "| claim | where | report | statement | condition | holds on | fraction | 95 % interval (Wilson) |"
+    lines = [header, "|---|---|---|---|---|---|---|---|"]
     for item in fractions:
-        true = "" if nominal is None else ("holds" if nominal.get(item.claim.key) else "fails")
+        where, value = (report_values or {}).get(item.claim.key, ("", ""))
         lines.append(
-            f"| {item.claim.key} | {item.claim.statement} | {item.claim.condition} | {true} | "
+            f"| {item.claim.key} | {where} | {value} | {item.claim.statement} | {item.claim.condition} | "
             f"{item.held}/{item.plants} | {item.fraction:.2f} | {item.low:.2f}-{item.high:.2f} |"
         )
     return "\n".join(lines)

@@ -231,6 +231,7 @@ def monte_carlo_summary(table) -> str:
         table: A :class:`~puma_control.sweeps.table.SweepTable` of :func:`mismatch_claims_point`.
     """
     from puma_control.report.monte_carlo import claim_fractions, markdown_table
+    from puma_control.report.registry import all_claims
 
     spread = {
         name: table.rows[0].point.values.get(name, DEFAULTS[name])
@@ -241,4 +242,5 @@ def monte_carlo_summary(table) -> str:
         f"inertias +-{100 * spread['inertia_spread']:g} %, COM offsets +-{100 * spread['com_offset']:g} cm; "
         f"{table.count('diverged')} diverged, {table.count('error')} failed, counted as not holding):"
     )
-    return head + "\n\n" + markdown_table(claim_fractions(table, MISMATCH_CLAIMS))
+    registered = {claim.key: (claim.where, claim.report_value) for claim in all_claims()}
+    return head + "\n\n" + markdown_table(claim_fractions(table, MISMATCH_CLAIMS), registered)
