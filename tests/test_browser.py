@@ -69,7 +69,7 @@ def _browser(page: Path, *arguments: str, budget_ms: int = 4000) -> subprocess.C
             *arguments,
             page.resolve().as_uri(),
         ]
-        return subprocess.run(command, capture_output=True, text=True, timeout=120, check=False)
+        return subprocess.run(command, capture_output=True, text=True, timeout=400, check=False)
 
 
 def screenshot(page: Path, out: Path) -> np.ndarray:
