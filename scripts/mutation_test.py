@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -41,6 +42,11 @@ def _copy_repository(target: Path) -> None:
     text = (target / "pyproject.toml").read_text()
     if "[tool.mutmut]" in text:
         raise SystemExit("pyproject.toml has a [tool.mutmut] section; this script writes its own setup.cfg")
+
+
+def _environment() -> dict[str, str]:
+    """This process's environment without PYTHONPATH: the tests must import the mutated copy."""
+    return {key: value for key, value in os.environ.items() if key != "PYTHONPATH"}
 
 
 def run_group(group: dict, jobs: int) -> dict:
@@ -71,9 +77,14 @@ def run_group(group: dict, jobs: int) -> dict:
             cwd=work,
             capture_output=True,
             text=True,
+            env=_environment(),
         )
         listing = subprocess.run(
-            [sys.executable, "-m", "mutmut", "results", "--all", "true"], cwd=work, capture_output=True, text=True
+            [sys.executable, "-m", "mutmut", "results", "--all", "true"],
+            cwd=work,
+            capture_output=True,
+            text=True,
+            env=_environment(),
         )
         statuses = {}
         for line in listing.stdout.splitlines():
@@ -84,7 +95,11 @@ def run_group(group: dict, jobs: int) -> dict:
         diffs = {}
         for name in survivors:
             shown = subprocess.run(
-                [sys.executable, "-m", "mutmut", "show", name], cwd=work, capture_output=True, text=True
+                [sys.executable, "-m", "mutmut", "show", name],
+                cwd=work,
+                capture_output=True,
+                text=True,
+                env=_environment(),
             )
             diffs[name] = shown.stdout
         total = len(statuses)
