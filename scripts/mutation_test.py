@@ -59,7 +59,11 @@ def run_group(group: dict, jobs: int) -> dict:
     with tempfile.TemporaryDirectory(prefix=f"mutation-{group['name']}-") as folder:
         work = Path(folder)
         _copy_repository(work)
-        lines = ["[mutmut]", "source_paths="] + [f"    {path}" for path in group["source"]]
+        # The whole package is copied (so the tests import the mutated copy, not an installed
+        # one); only the group's files are mutated.
+        lines = ["[mutmut]", "source_paths=", "    puma_control", "only_mutate="] + [
+            f"    {p}" for p in group["source"]
+        ]
         lines += ["pytest_add_cli_args_test_selection="] + [f"    {path}" for path in group["tests"]]
         lines += [
             "also_copy=",

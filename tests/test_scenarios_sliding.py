@@ -118,7 +118,20 @@ def test_sign_switching_chatters_and_saturation_does_not(quick_runs):
 
 
 def test_metric_names_carry_units(quick_runs):
-    units = ("_rad", "_m", "_J", "_s", "_percent", "_ratio", "_rad_per_s", "_rad_per_s2", "_deg", "_per_s", "_Nm")
+    units = (
+        "_rad",
+        "_m",
+        "_J",
+        "_s",
+        "_percent",
+        "_ratio",
+        "_rad_per_s",
+        "_rad_per_s2",
+        "_deg",
+        "_per_s",
+        "_Nm",
+        "_count",
+    )
     for run in quick_runs.values():
         for key, value in run.metrics.items():
             assert key.endswith(units), f"{run.name}: {key} has no unit suffix"
