@@ -177,7 +177,7 @@ def test_figures_carry_the_reports_figure_numbers_and_results_save(runs, tmp_pat
         f"{stem}.png" for stem in expected["parallel-force"]
     )
     saved = json.loads((tmp_path / "parallel-force__metrics.json").read_text())
-    assert all(key.endswith(("_s", "_N", "_rad", "_mm", "_percent")) for key in saved["metrics"])
+    assert all(key.endswith(("_s", "_s2", "_N", "_rad", "_mm", "_percent", "_per_m")) for key in saved["metrics"])
     loaded = SimulationResult.load(tmp_path / "parallel-force__true.npz")
     np.testing.assert_array_equal(
         loaded.telemetry["filter_position"], runs["parallel-force"].results["true"].telemetry["filter_position"]
