@@ -1,7 +1,8 @@
 """The module dependency graph of the ``puma_control`` package, and its layering rules.
 
 Run ``python tools/import_graph.py`` to print, for each module, the package modules it imports
-(static ``import``/``from`` statements, including those inside functions), the graph between
+(static ``import``/``from`` statements, including those inside functions; those under
+``if TYPE_CHECKING:`` name types only and are left out), the graph between
 the package's sub-packages, and any violation of the rules below (exit code 1 if there is
 one). ``tests/test_layering.py`` checks the same rules.
 
@@ -47,10 +48,26 @@ def module_name(path: Path) -> str:
     return ".".join(parts)
 
 
+def _runtime_nodes(tree: ast.AST) -> list[ast.AST]:
+    """Every node of a syntax tree except those under ``if TYPE_CHECKING:``, whose imports
+    only name types for the checker and create no dependency at run time."""
+    out: list[ast.AST] = []
+    stack = [tree]
+    while stack:
+        node = stack.pop()
+        out.append(node)
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, ast.If) and ast.unparse(child.test) in ("TYPE_CHECKING", "typing.TYPE_CHECKING"):
+                stack.extend(child.orelse)
+                continue
+            stack.append(child)
+    return out
+
+
 def _imported(tree: ast.AST, current: str, is_package: bool) -> set[str]:
-    """Package modules named by the import statements of one module's syntax tree."""
+    """Package modules named by the run-time import statements of one module's syntax tree."""
     found: set[str] = set()
-    for node in ast.walk(tree):
+    for node in _runtime_nodes(tree):
         if isinstance(node, ast.Import):
             found.update(alias.name for alias in node.names if alias.name.startswith(PACKAGE))
         elif isinstance(node, ast.ImportFrom):

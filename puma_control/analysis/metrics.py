@@ -23,6 +23,7 @@ Conventions shared by every function in this module:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
@@ -446,13 +447,13 @@ def _as_signal(value: object, n_samples: int, name: str) -> np.ndarray:
 def _rise_levels(rise_band: object) -> tuple[float, float]:
     """The two rise levels, checked to satisfy ``0 <= low < high <= 1``."""
     try:
-        low, high = rise_band  # type: ignore[misc]
+        low_given, high_given = cast("tuple[object, object]", rise_band)  # unpacking checks the length
     except (TypeError, ValueError):
         raise InvalidInputError(
             f"rise_band must be a pair (low, high) of fractions, e.g. (0.1, 0.9), got {rise_band!r}"
         ) from None
-    low = as_finite_scalar(low, "rise_band[0]")
-    high = as_finite_scalar(high, "rise_band[1]")
+    low = as_finite_scalar(low_given, "rise_band[0]")
+    high = as_finite_scalar(high_given, "rise_band[1]")
     if not 0.0 <= low < high <= 1.0:
         raise InvalidInputError(
             f"rise_band must satisfy 0 <= low < high <= 1 (fractions of the step), got ({low}, {high})"

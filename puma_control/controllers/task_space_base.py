@@ -37,7 +37,12 @@ TASK_DIM = 3
 
 def as_task_reference(reference: object, name: str = "reference"):
     """Check that ``reference`` is a task-space trajectory of 3 components (positions in [m],
-    world axes): an object with ``evaluate(t)`` and ``dim == 3``."""
+    world axes): an object with ``evaluate(t)`` and ``dim == 3``.
+
+    Args:
+        reference: The object to check.
+        name: How the error message names it.
+    """
     if not callable(getattr(reference, "evaluate", None)):
         raise InvalidInputError(
             f"{name} must be a trajectory with evaluate(t) (see puma_control.trajectories), "

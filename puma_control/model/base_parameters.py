@@ -71,20 +71,33 @@ class BaseParameters:
         return out
 
     def from_standard(self, parameters: np.ndarray) -> np.ndarray:
-        """Base parameters ``beta = pi[independent] + X pi[dependent]`` of standard ones, (r,)."""
+        """Base parameters ``beta = pi[independent] + X pi[dependent]`` of standard ones, (r,).
+
+        Args:
+            parameters: Standard parameters ``pi`` in Pinocchio's order, shape (n,).
+        """
         pi = as_vector(parameters, self.size, "parameters")
         return pi[self.independent] + self.combination @ pi[self.dependent]
 
     def to_standard(self, base: np.ndarray, reference: np.ndarray) -> np.ndarray:
         """A standard parameter vector with base parameters ``base`` whose dependent entries
-        are those of ``reference`` (the dynamics do not see them), shape (n,)."""
+        are those of ``reference`` (the dynamics do not see them), shape (n,).
+
+        Args:
+            base: Base parameters ``beta``, shape (r,).
+            reference: Standard parameters that supply the dependent entries, shape (n,).
+        """
         beta = as_vector(base, self.rank, "base parameters")
         out = as_vector(reference, self.size, "reference parameters").copy()
         out[self.independent] = beta - self.combination @ out[self.dependent]
         return out
 
     def regressor(self, regressor: np.ndarray) -> np.ndarray:
-        """The base regressor ``Y[:, independent]`` of a standard one, shape (nv, r)."""
+        """The base regressor ``Y[:, independent]`` of a standard one, shape (nv, r).
+
+        Args:
+            regressor: Standard joint-torque regressor ``Y(q, v, a)``, shape (nv, n).
+        """
         return regressor[:, self.independent]
 
 

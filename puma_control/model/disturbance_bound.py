@@ -98,7 +98,11 @@ class EndEffectorForceBound:
         return np.abs(self.matrix(q, mass_matrix)).dot(self.d_max)
 
     def worst_force(self, q: np.ndarray, joint: int) -> np.ndarray:
-        """The force (wrench) of the box, in the box's axes, that attains ``F_joint(q)``."""
+        """The force (wrench) of the box, in the box's axes, that attains ``F_joint(q)``.
+
+        Args:
+            joint: Index of the joint whose bound is attained, 0-based.
+        """
         row = self.matrix(q)[joint]
         return np.where(row >= 0.0, 1.0, -1.0) * self.d_max
 

@@ -338,7 +338,12 @@ class PinocchioModel:
 
     def external_torque(self, q: np.ndarray, f_ext: np.ndarray, frame: str | None = None) -> np.ndarray:
         """Joint torques ``J^T f_ext`` of a force (3,) or wrench (6,) that the environment
-        applies at ``frame``'s origin, in world axes, in [N m]."""
+        applies at ``frame``'s origin, in world axes, in [N m].
+
+        Args:
+            f_ext: Force [N], shape (3,), or wrench [N; N m], shape (6,), applied by the
+                environment, world axes.
+        """
         force = np.asarray(f_ext, dtype=np.float64)
         if force.shape not in ((3,), (6,)):
             raise InvalidInputError(
