@@ -49,7 +49,16 @@ pytestmark = pytest.mark.skipif(
 )
 
 
-def _browser(page: Path, *arguments: str, budget_ms: int = 4000) -> subprocess.CompletedProcess:
+BROWSER_TIMEOUT = 180  # [s] for one page; a page that never settles fails instead of hanging the suite
+
+
+def _browser(page: Path, *arguments: str, budget_ms: int | None = 4000) -> subprocess.CompletedProcess:
+    """Open ``page`` in headless Chromium with the network refused.
+
+    ``budget_ms`` lets the page run that long in virtual time before the capture; ``None``
+    captures after the load event in real time instead (an animated page's endless frame loop
+    keeps virtual time from ever reaching its budget).
+    """
     with tempfile.TemporaryDirectory(prefix="puma-control-chromium-") as profile:
         command = [
             str(CHROMIUM),
@@ -65,16 +74,16 @@ def _browser(page: Path, *arguments: str, budget_ms: int = 4000) -> subprocess.C
             "--host-resolver-rules=MAP * ~NOTFOUND",  # no name resolves: no network
             "--proxy-server=127.0.0.1:9",  # and nothing gets through a proxy either
             f"--window-size={VIEW[0]},{VIEW[1]}",
-            f"--virtual-time-budget={budget_ms}",
+            *([f"--virtual-time-budget={budget_ms}"] if budget_ms is not None else []),
             *arguments,
             page.resolve().as_uri(),
         ]
-        return subprocess.run(command, capture_output=True, text=True, timeout=400, check=False)
+        return subprocess.run(command, capture_output=True, text=True, timeout=BROWSER_TIMEOUT, check=False)
 
 
-def screenshot(page: Path, out: Path) -> np.ndarray:
+def screenshot(page: Path, out: Path, budget_ms: int | None = 4000) -> np.ndarray:
     """The page as Chromium draws it, RGB, shape (height, width, 3)."""
-    done = _browser(page, f"--screenshot={out}")
+    done = _browser(page, f"--screenshot={out}", budget_ms=budget_ms)
     assert out.is_file(), done.stderr[-2000:]
     return np.asarray(Image.open(out).convert("RGB"), dtype=np.int16)
 
@@ -130,7 +139,7 @@ def test_a_result_page_draws_its_scene_offline(folder):
 
     result = next(iter(get_scenario("ct-matched").run(quick=True).results.values()))
     page = save_result_html(result, folder / "ct_matched.html")
-    image = screenshot(page, folder / "ct_matched.png")
+    image = screenshot(page, folder / "ct_matched.png", budget_ms=None)  # animated: real time
     # The scene is drawn: well over a few percent of the pixels differ from the bare gradient,
     # whose rows are uniform (every row of the background has a single colour).
     rows_uniform = (np.abs(image - image[:, :1, :]) <= CHANGED).all(axis=2)
