@@ -28,9 +28,11 @@ from puma_control.errors import PumaControlError
 CATEGORIES = ("urdf", "model", "controllers", "simulator", "results", "cli", "viewer")
 """The categories, in the order of the table; each has a module ``test_hardening_<name>.py``."""
 
-GUARD_SECONDS = 60
-"""Longest time a case may take before it counts as a hang, in [s]. The cases take well under
-20 s each; the margin keeps the guard from firing on a loaded CI machine."""
+GUARD_SECONDS = 20
+"""Longest time a case may take before it counts as a hang, in [s]: the issue's "within 20 s".
+Measured on 2 busy cores, the slowest case (a 300 MB zip bomb refused from its table of
+contents) takes about 1 s and the first command-line case, which imports the command's
+modules, about 1.5 s."""
 
 DOC = Path(__file__).resolve().parent.parent / "docs" / "bad_input.md"
 
@@ -163,7 +165,7 @@ def render_catalogue() -> str:
         "`tests/test_hardening_catalogue.py` checks that this table matches them. Errors are the",
         "package's own (`puma_control.errors`); the message names what was wrong and what to do.",
         "The command line prints one line `puma-control: error: ...` and exits with code 2.",
-        "Each case runs under a 60 s guard against hangs. Regenerate with",
+        "Each case runs under a 20 s guard against hangs. Regenerate with",
         "`PYTHONPATH=. python tests/test_hardening_catalogue.py`.",
         "",
         "Limits: a URDF file has at most 10 MB, 1000 links and 1000 joints of which 100 move,",

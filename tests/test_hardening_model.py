@@ -26,6 +26,13 @@ def call(method: str, *args, **kwargs):
     return lambda tmp_path: getattr(puma(), method)(*args, **kwargs)
 
 
+def indefinite_inertia_parameters():
+    """The PUMA's parameters with body 2's Ixx about its joint frame set to -1 kg m^2."""
+    parameters = puma().parameters()
+    parameters[14] = -1.0
+    return parameters
+
+
 CASES = [
     Case(
         "q of the wrong length",
@@ -122,6 +129,24 @@ CASES = [
     Case(
         "negated parameters (negative masses)",
         lambda p: puma().with_parameters(-puma().parameters()),
+        InvalidInputError,
+        "mass -1.0 kg is negative",
+    ),
+    Case(
+        "one body with a negative mass",
+        lambda p: puma().with_parameters(np.concatenate([[-2.0], puma().parameters()[1:]])),
+        InvalidInputError,
+        "body 1 ('joint1'): mass -2.0 kg is negative",
+    ),
+    Case(
+        "a rotational inertia that is not positive semi-definite",
+        lambda p: puma().with_parameters(indefinite_inertia_parameters()),
+        InvalidInputError,
+        "a negative one is impossible",
+    ),
+    Case(
+        "negated parameters with allow_nonphysical=True (an estimate)",
+        lambda p: puma().with_parameters(-puma().parameters(), allow_nonphysical=True),
         PhysicalConsistencyWarning,
         "mass -1.0 kg is negative",
     ),

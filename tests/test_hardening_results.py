@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from test_hardening_catalogue import Case, case_ids, check_case
 
-from puma_control.errors import ResultFileError
+from puma_control.errors import InvalidInputError, ResultFileError
 from puma_control.simulation.result import SimulationResult
 
 ROWS, NQ = 5, 3
@@ -130,6 +130,18 @@ def save_under_a_file(tmp_path: Path):
     (tmp_path / "taken").write_text("a file, not a folder")
     result = SimulationResult(**{k: v for k, v in valid_arrays().items() if "." not in k})
     return result.save(tmp_path / "taken" / "run.npz")
+
+
+def built(**changes):
+    """An action that builds a ``SimulationResult`` directly from the valid arrays with
+    ``changes`` applied (``telemetry``, ``environment``, ``metadata`` as keywords too)."""
+
+    def action(tmp_path: Path) -> SimulationResult:
+        arrays = {k: v for k, v in valid_arrays().items() if "." not in k}
+        arrays.update(changes)
+        return SimulationResult(**arrays)
+
+    return action
 
 
 GOOD = {name + ".npy": npy(array) for name, array in valid_arrays().items()}
@@ -269,6 +281,78 @@ CASES = [
         "more than max_bytes=1000",
     ),
     Case("save into a path under a regular file", save_under_a_file, ResultFileError, "cannot write result"),
+    Case(
+        "NaN time in a saved file",
+        load(lambda p: npz(p, t=np.array([0.0, 1e-3, np.nan, 3e-3, 4e-3]))),
+        ResultFileError,
+        "t has NaN or inf at rows [2]",
+    ),
+    Case(
+        "times not increasing in a saved file",
+        load(lambda p: npz(p, t=np.array([0.0, 2e-3, 1e-3, 3e-3, 4e-3]))),
+        ResultFileError,
+        "t is not increasing (first at row 2)",
+    ),
+    Case(
+        "built result: q with fewer rows than t",
+        built(q=np.zeros((ROWS - 1, NQ))),
+        InvalidInputError,
+        "SimulationResult: q has shape (4, 3), expected (5, nq)",
+    ),
+    Case(
+        "built result: NaN time",
+        built(t=np.array([0.0, np.nan, 2e-3, 3e-3, 4e-3])),
+        InvalidInputError,
+        "SimulationResult: t has NaN or inf at rows [1]",
+    ),
+    Case(
+        "built result: repeated time",
+        built(t=np.array([0.0, 1e-3, 1e-3, 3e-3, 4e-3])),
+        InvalidInputError,
+        "t is not increasing (first at row 2)",
+    ),
+    Case(
+        "built result: t two-dimensional",
+        built(t=np.zeros((ROWS, 1))),
+        InvalidInputError,
+        "t has shape (5, 1), expected (N,)",
+    ),
+    Case(
+        "built result: tau with other columns than v",
+        built(tau=np.zeros((ROWS, 2))),
+        InvalidInputError,
+        "tau has 2 columns, expected 3",
+    ),
+    Case(
+        "built result: external_wrench with 3 columns",
+        built(external_wrench=np.zeros((ROWS, 3))),
+        InvalidInputError,
+        "external_wrench has 3 columns, expected 6",
+    ),
+    Case(
+        "built result: q as text",
+        built(q=np.full((ROWS, NQ), "x")),
+        InvalidInputError,
+        "array 'q' has dtype <U1, expected numbers",
+    ),
+    Case(
+        "built result: telemetry with other rows than t",
+        built(telemetry={"s": np.zeros((ROWS + 1, NQ))}),
+        InvalidInputError,
+        "telemetry.s has shape (6, 3), expected 5 rows",
+    ),
+    Case(
+        "built result: telemetry that is not a dict",
+        built(telemetry=[np.zeros(ROWS)]),
+        InvalidInputError,
+        "telemetry must be a dict",
+    ),
+    Case(
+        "built result: metadata that is not a dict",
+        built(metadata="completed"),
+        InvalidInputError,
+        "metadata must be a dict, got str",
+    ),
 ]
 
 

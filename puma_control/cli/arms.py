@@ -37,14 +37,31 @@ def _cmd_arms(args: argparse.Namespace) -> int:
     return 0
 
 
+class _ArmStudies:
+    """The names of the any-arm studies, for ``--study``'s choices: imported from the report
+    layer only when argparse checks or lists them, so that building the parser (every
+    command's first step) does not import the report layer and scipy (seconds on a busy
+    machine)."""
+
+    @staticmethod
+    def _names() -> tuple[str, ...]:
+        from puma_control.report.arm_table import STUDIES
+
+        return STUDIES
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._names()
+
+    def __iter__(self):
+        return iter(self._names())
+
+
 def register(sub) -> None:
     """Add the ``arms`` command to the sub-parsers ``sub``.
 
     Args:
         sub: The ``add_subparsers`` object of the main parser.
     """
-    from puma_control.report.arm_table import STUDIES
-
     arms = sub.add_parser(
         "arms",
         help="run the any-arm studies (transferred gains) on catalogue arms or URDF files; print the table",
@@ -56,7 +73,13 @@ def register(sub) -> None:
         help="a catalogue arm (puma560_3dof, puma560_6dof, panda, ur5, ur10, kinova, z1, xarm7) or a URDF file; "
         "repeat for several (default: the whole catalogue)",
     )
-    arms.add_argument("--study", action="append", choices=STUDIES, help="repeat for several (default: all)")
+    arms.add_argument(
+        "--study",
+        action="append",
+        choices=_ArmStudies(),
+        metavar="STUDY",  # argparse lists the choices of a metavar-less option when the option is added
+        help="a study of the robot x controller table; repeat for several (default: all; a wrong name lists them)",
+    )
     arms.add_argument("--quick", action="store_true", help="shorter runs (1-2 s)")
     arms.add_argument("--json", metavar="FILE", help="also write the metrics as JSON")
     arms.add_argument("--markdown", metavar="FILE", help="also write the table as Markdown")

@@ -219,8 +219,9 @@ class SlidingAdaptive(JointSpaceController):
         return self.base.to_standard(self._estimate, self.model_parameters)
 
     def estimated_model(self) -> RobotModel:
-        """The controller's model with the current estimate as its inertial parameters."""
-        return self.model.with_parameters(self.estimated_parameters())
+        """The controller's model with the current estimate as its inertial parameters (an
+        estimate need not be physically possible: such a model is built with a warning)."""
+        return self.model.with_parameters(self.estimated_parameters(), allow_nonphysical=True)
 
     def true_estimate_of(self, parameters: np.ndarray) -> np.ndarray:
         """What â converges to for a plant with standard parameters ``parameters``: the

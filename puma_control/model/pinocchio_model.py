@@ -22,7 +22,7 @@ import pinocchio as pin
 
 from puma_control.errors import InvalidInputError, URDFError, unknown_name
 from puma_control.model.protocol import FrameDynamicsTerms
-from puma_control.model.urdf_inertia import check_mass_matrix, warn_impossible_inertias
+from puma_control.model.urdf_inertia import check_body_inertias, check_mass_matrix
 from puma_control.model.urdf_io import check_urdf_file, write_model_urdf
 from puma_control.validation import as_finite_scalar, as_matrix, as_positive_scalar, as_vector
 
@@ -447,20 +447,23 @@ class PinocchioModel:
     def parameters(self) -> np.ndarray:
         return np.concatenate([inertia.toDynamicParameters() for inertia in self._model.inertias[1:]])
 
-    def with_parameters(self, parameters: np.ndarray) -> PinocchioModel:
+    def with_parameters(self, parameters: np.ndarray, *, allow_nonphysical: bool = False) -> PinocchioModel:
         """A copy with other inertial parameters (same order as :meth:`parameters`).
 
-        The parameters are not checked for physical consistency, so that adaptive estimates
-        can be turned into models; a negative mass or rotational inertia gives a
-        :class:`~puma_control.errors.PhysicalConsistencyWarning` (the model's dynamics are then
-        not those of any rigid body).
+        A body with a negative mass or a rotational inertia (about its COM) that is not
+        positive semi-definite is no rigid body, so it is refused unless ``allow_nonphysical``
+        (identification and adaptation can give such estimates; the model is then built with a
+        :class:`~puma_control.errors.PhysicalConsistencyWarning`, and its dynamics are not
+        those of any rigid body).
 
         Args:
             parameters: 10 per body ``(m, m c, I about the joint frame)``, shape (10 nbodies,).
+            allow_nonphysical: Accept physically impossible bodies with a warning.
 
         Raises:
-            InvalidInputError: Wrong length, NaN or inf, or a massless body whose rotational
-                inertia Pinocchio refuses.
+            InvalidInputError: Wrong length, NaN or inf, a physically impossible body (unless
+                ``allow_nonphysical``), or a massless body whose rotational inertia Pinocchio
+                refuses.
         """
         params = as_vector(parameters, 10 * (self._model.njoints - 1), "parameters")
         model = pin.Model(self._model)
@@ -471,7 +474,7 @@ class PinocchioModel:
                 raise InvalidInputError(
                     f"parameters of body {body} ({model.names[body]!r}) do not make an inertia: {exc}"
                 ) from exc
-        warn_impossible_inertias(model)
+        check_body_inertias(model, allow_nonphysical=allow_nonphysical)
         return self._derived(model, parameters_changed=True)
 
     def with_payload(

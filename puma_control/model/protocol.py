@@ -212,12 +212,15 @@ class RobotModel(Protocol):
         origin, in joint-frame axes), shape (10 * number_of_bodies,)."""
         ...
 
-    def with_parameters(self, parameters: np.ndarray) -> RobotModel:
+    def with_parameters(self, parameters: np.ndarray, *, allow_nonphysical: bool = False) -> RobotModel:
         """A new model with the same kinematics and the given inertial parameters.
 
         Args:
             parameters: Inertial parameters in the order of :meth:`parameters`, shape
                 (10 * number_of_bodies,).
+            allow_nonphysical: Accept bodies with a negative mass or an inertia that is not
+                positive semi-definite (with a warning) instead of raising
+                :class:`~puma_control.errors.InvalidInputError`.
         """
         ...
 

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from puma_control.errors import PhysicalConsistencyWarning, URDFError
+from puma_control.errors import InvalidInputError, PhysicalConsistencyWarning, URDFError
 from puma_control.model.urdf_checks import Inertial
 
 INERTIA_TOLERANCE = 1e-9
@@ -141,19 +141,32 @@ def check_mass_matrix(model, source: object) -> None:  # model: pinocchio.Model
         )
 
 
-def warn_impossible_inertias(model) -> None:  # model: pinocchio.Model
-    """Warn about each body of ``model`` with a negative mass or a rotational inertia (about
-    its COM) that is not positive semi-definite.
+def check_body_inertias(model, *, allow_nonphysical: bool = False) -> None:  # model: pinocchio.Model
+    """Check that every body of ``model`` has a mass >= 0 and a positive semi-definite
+    rotational inertia about its COM (what :meth:`PinocchioModel.with_parameters` is given).
 
     Args:
         model: The ``pinocchio.Model``.
+        allow_nonphysical: Accept such bodies with a
+            :class:`~puma_control.errors.PhysicalConsistencyWarning` each instead of an error
+            (an identified or adaptive estimate may be one).
+
+    Raises:
+        InvalidInputError: The first impossible body, unless ``allow_nonphysical``.
     """
     for body in range(1, model.njoints):
         inertia = model.inertias[body]
         errors, _ = inertia_problems(float(inertia.mass), np.array(inertia.inertia))
         for problem in errors:
+            where = f"body {body} ({model.names[body]!r}): {problem}"
+            if not allow_nonphysical:
+                raise InvalidInputError(
+                    f"{where}, so no rigid body has these parameters; pass physically valid parameters, or "
+                    "with_parameters(..., allow_nonphysical=True) to accept them with a warning "
+                    "(for example an identified or adaptive estimate)"
+                )
             warnings.warn(
-                f"body {body} ({model.names[body]!r}): {problem}; its dynamics are not those of a rigid body",
+                f"{where}; its dynamics are not those of a rigid body (accepted: allow_nonphysical=True)",
                 PhysicalConsistencyWarning,
                 stacklevel=3,
             )

@@ -9,8 +9,14 @@ from typing import Any
 
 import numpy as np
 
-from puma_control.errors import ResultFileError
-from puma_control.simulation.result_file import MAX_RESULT_BYTES, RESULT_FORMAT, ROW_ARRAYS, read_result_file
+from puma_control.errors import InvalidInputError, ResultFileError
+from puma_control.simulation.result_file import (
+    MAX_RESULT_BYTES,
+    RESULT_FORMAT,
+    ROW_ARRAYS,
+    check_result_arrays,
+    read_result_file,
+)
 
 _ARRAYS = tuple(ROW_ARRAYS)
 
@@ -51,6 +57,35 @@ class SimulationResult:
     telemetry: dict[str, np.ndarray] = field(default_factory=dict)
     environment: dict[str, np.ndarray] = field(default_factory=dict)
     metadata: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        """Check the arrays as :meth:`load` checks a file's: numeric, ``t`` 1-D, finite and
+        increasing, every other array with one row per time and consistent columns.
+
+        Raises:
+            InvalidInputError: A missing, non-numeric or inconsistent array, or metadata that is
+                not a dict.
+        """
+        for name in _ARRAYS:
+            setattr(self, name, np.asarray(getattr(self, name)))
+        for table in ("telemetry", "environment"):
+            if not isinstance(getattr(self, table), dict):
+                raise InvalidInputError(
+                    f"SimulationResult: {table} must be a dict of name -> array, got "
+                    f"{type(getattr(self, table)).__name__}; pass a dict"
+                )
+            setattr(self, table, {str(k): np.asarray(v) for k, v in getattr(self, table).items()})
+        if not isinstance(self.metadata, dict):
+            raise InvalidInputError(
+                f"SimulationResult: metadata must be a dict, got {type(self.metadata).__name__}; pass a dict"
+            )
+
+        def fail(problem: str) -> InvalidInputError:
+            return InvalidInputError(
+                f"SimulationResult: {problem}; pass arrays of one row per time, as the Simulator records them"
+            )
+
+        check_result_arrays(self.to_dict(), fail)
 
     @property
     def completed(self) -> bool:

@@ -156,6 +156,10 @@ def check_result_arrays(arrays: dict[str, np.ndarray], fail) -> None:
     t = arrays["t"]
     if t.ndim != 1:
         raise fail(f"t has shape {t.shape}, expected (N,)")
+    if not np.isfinite(t).all():
+        raise fail(f"t has NaN or inf at rows {np.flatnonzero(~np.isfinite(t))[:10].tolist()}")
+    if t.shape[0] > 1 and not (np.diff(t) > 0).all():
+        raise fail(f"t is not increasing (first at row {int(np.argmax(np.diff(t) <= 0)) + 1})")
     rows = t.shape[0]
     sizes: dict[str, int] = {}
     for name, columns in ROW_ARRAYS.items():
