@@ -25,10 +25,13 @@ ROOT = Path(__file__).resolve().parent.parent / PACKAGE
 REPORT_LAYER = ("report", "cli")
 """Sub-packages of the report layer: the source report's studies, the runner and the command."""
 
+PINOCCHIO_BACKEND = tuple(f"model.pinocchio_{part}" for part in ("model", "base", "frames", "inertials"))
+"""The modules of the Pinocchio backend, which controllers must not import (they see the protocol)."""
+
 FORBIDDEN: dict[str, tuple[str, ...]] = {
     "model": ("controllers", "simulation", "environment", "analysis", "viz", "robots"),
     "trajectories": ("model", "robots", "controllers", "simulation", "environment", "analysis", "viz"),
-    "controllers": ("simulation", "environment", "robots", "analysis", "viz", "model.pinocchio_model"),
+    "controllers": ("simulation", "environment", "robots", "analysis", "viz", *PINOCCHIO_BACKEND),
     "environment": ("controllers", "simulation", "robots", "analysis", "viz"),
     "simulation": ("robots", "analysis", "viz", "controllers.computed_torque"),
     "analysis": ("controllers", "robots", "viz"),
