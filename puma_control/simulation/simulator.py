@@ -4,7 +4,9 @@ Each integration step of ``dt`` integrates ``y = [q, v, environment state]`` wit
 torque held (zero-order hold). Every ``control_period`` (an integer multiple of ``dt``) the
 controller receives a :class:`Measurement` and returns the next torque. The plant's dynamics
 are ``H q'' + C q' + g = tau + tau_friction + J^T f_ext`` with ``f_ext`` the wrench the
-environment applies at the end-effector frame (world axes).
+environment applies at the end-effector frame (world axes). What a run records besides its
+rows (metadata, sensed measurements, the errors of a run that stopped) is in
+:mod:`puma_control.simulation.run_record`.
 """
 
 from __future__ import annotations
@@ -12,15 +14,13 @@ from __future__ import annotations
 import math
 import time
 from collections import deque
-from typing import Any
 
 import numpy as np
 
 from puma_control.controllers.base import Controller, Measurement
 from puma_control.environment.base import EndEffectorState, Environment, EnvironmentElement
 from puma_control.environment.joint_limits import JointLimits
-from puma_control.environment.penalty import SurfaceProperties
-from puma_control.errors import InvalidInputError, JointLimitError, SimulationDivergedError, SimulationFailedError
+from puma_control.errors import InvalidInputError, JointLimitError, SimulationFailedError
 from puma_control.model.configuration import integrate
 from puma_control.model.protocol import RobotModel, frame_pose_and_jacobian, without_input_checks
 from puma_control.simulation.integrators import INTEGRATORS, JOINT_STEPPERS
@@ -29,6 +29,13 @@ from puma_control.simulation.progress import ProgressCallback, current_progress
 from puma_control.simulation.recorder import Recorder
 from puma_control.simulation.result import SimulationResult
 from puma_control.simulation.run_checks import check_run_arguments
+from puma_control.simulation.run_record import (
+    diverged_error,
+    failed_error,
+    partial_result,
+    run_metadata,
+    sensed_measurement,
+)
 from puma_control.validation import as_positive_scalar
 
 
@@ -220,7 +227,8 @@ class Simulator:
                     if noise is None and environment is None:
                         measurement = Measurement(t, q.copy(), v.copy())
                     else:
-                        measurement = self._measure(t, q, v, contact_force, rng)
+                        force = contact_force if environment is not None else None
+                        measurement = sensed_measurement(t, q, v, force, noise, rng)
                     if delay:
                         delayed.append(measurement)
                         measurement = delayed[0]
@@ -234,8 +242,11 @@ class Simulator:
                             f"{type(self.controller).__name__}.update returned shape {tau_command.shape}, expected ({n},)"
                         )
                     if not math.isfinite(tau_command.dot(tau_command)) and not np.isfinite(tau_command).all():
-                        raise self._diverged(
-                            f"the controller returned a non-finite torque {tau_command} at t = {t:.6g} s", t, recorder
+                        raise diverged_error(
+                            self,
+                            f"the controller returned a non-finite torque {tau_command} at t = {t:.6g} s",
+                            t,
+                            recorder,
                         )
                     self._tau = tau_command if limit is None else np.clip(tau_command, -limit, limit)
                     recorder.control(k, self._tau, tau_command, telemetry() if telemetry is not None else {})
@@ -254,7 +265,8 @@ class Simulator:
                 if not (v.dot(v) <= speed_squared and math.isfinite(state_square)):  # quick and conservative
                     state = y if environment is not None else np.concatenate((coordinates, v))
                     if not np.isfinite(state).all() or np.abs(v).max() > self.max_joint_speed:
-                        raise self._diverged(
+                        raise diverged_error(
+                            self,
                             f"simulation diverged at t = {t + self.dt:.6g} s: q = {coordinates}, v = {v} (non-finite "
                             f"or a joint speed above {self.max_joint_speed:g} rad/s); lower the gains or the step",
                             t + self.dt,
@@ -267,69 +279,11 @@ class Simulator:
                             f"a joint left its position limits at {outside}; choose joint_limits='warn' or 'spring' "
                             "to go on, or keep the motion inside the limits",
                             time=t + self.dt,
-                            result=self._partial(recorder, "left joint limits", t + self.dt),
+                            result=partial_result(self, recorder, "left joint limits", t + self.dt),
                         )
         except SimulationFailedError:
             raise
         except Exception as exc:  # the controller, the environment or the plant raised
-            raise self._failed(exc, t, recorder) from exc
+            raise failed_error(self, exc, t, recorder) from exc
         wall_time = time.perf_counter() - started
-        return recorder.result(self._metadata("completed", wall_time), None if environment else self._plant)
-
-    def _measure(self, t: float, q: np.ndarray, v: np.ndarray, contact_force: np.ndarray, rng) -> Measurement:
-        noise = self.effects.noise
-        force = contact_force.copy() if self.environment else None
-        q, v = q.copy(), v.copy()
-        if noise is not None:
-            q = q + rng.normal(0.0, 1.0, q.shape) * noise.q_std
-            v = v + rng.normal(0.0, 1.0, v.shape) * noise.v_std
-            if force is not None:
-                force = force + rng.normal(0.0, noise.force_std, 3)
-        return Measurement(t=t, q=q, v=v, contact_force=force)
-
-    def _partial(self, recorder: Recorder, status: str, t: float) -> SimulationResult:
-        """The rows computed before a failure at ``t`` [s]."""
-        plant = None if self.environment else self._plant
-        return recorder.result(self._metadata(status, float("nan"), t), plant)
-
-    def _failed(self, exc: Exception, t: float, recorder: Recorder) -> SimulationFailedError:
-        """The error for an exception raised inside the loop at time ``t`` [s], with the rows so far."""
-        return SimulationFailedError(
-            f"the run stopped at t = {t:.6g} s: {type(exc).__name__}: {exc} (the error's result holds the "
-            f"{recorder.rows} rows recorded before)",
-            time=t,
-            result=self._partial(recorder, "failed", t),
-        )
-
-    def _diverged(self, message: str, t: float, recorder: Recorder) -> SimulationDivergedError:
-        return SimulationDivergedError(message, time=t, result=self._partial(recorder, "diverged", t))
-
-    def _metadata(self, status: str, wall_time: float, failed_at: float | None = None) -> dict[str, Any]:
-        import pinocchio
-
-        from puma_control import __version__
-
-        describe = getattr(self.controller, "describe", None)
-        return {
-            "status": status,
-            "failed_at": failed_at,
-            "wall_time": wall_time,
-            "dt": self.dt,
-            "control_period": self.control_period,
-            "integrator": self.integrator,
-            "plant": {
-                "name": self.plant.name,
-                "ee_frame": getattr(self.plant, "ee_frame", None),
-                **getattr(self.plant, "metadata", {}),
-            },
-            "controller": describe() if describe is not None else {"controller": type(self.controller).__name__},
-            "environment": [type(e).__name__ + ":" + e.name for e in self.environment.elements],
-            "walls": [
-                {"name": e.name, "point": e.point.tolist(), "normal": e.normal.tolist()}
-                for e in self.environment.elements
-                if isinstance(e, SurfaceProperties)
-            ],
-            "effects": self.effects.as_dict(),
-            "joint_limits": self.joint_limits.summary() if self.joint_limits is not None else None,
-            "versions": {"puma_control": __version__, "pinocchio": pinocchio.__version__, "numpy": np.__version__},
-        }
+        return recorder.result(run_metadata(self, "completed", wall_time), None if environment else self._plant)
