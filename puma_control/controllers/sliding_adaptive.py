@@ -25,20 +25,8 @@ inertial parameters: the true-COM PUMA, a payload), ``H ds/dt + C s = Y_SL ã - 
 persistently exciting trajectory, and only in the base-parameter subspace (the others do not
 act). See :mod:`puma_control.model.base_parameters`.
 
-**The regressor.** One call of Pinocchio's ``computeJointTorqueRegressor`` gives
-``Y(q, w, a) pi = H a + C(q, w) w + g``, not ``C(q, v) v_r``. Because ``C(q, v) w`` of the
-Christoffel form is a symmetric bilinear form ``B(v, w)`` (and ``C(q, w) w = B(w, w)``), the
-polarisation identity ``B(v, w) = (B(v+w, v+w) - B(v-w, v-w)) / 4`` gives
-
-    three-call:  Y_SL = Y(q, 0, a_r) + (Y(q, v + v_r, 0) - Y(q, v - v_r, 0)) / 4,
-
-where ``Y(q, 0, a_r)`` holds g once and the g of the two velocity terms cancel. Scaling the
-arguments (``B`` is homogeneous of degree 2) folds it into two calls:
-
-    two-call:    Y_SL = 5/4 Y(q, (v + v_r)/√5, 4/5 a_r) - 1/4 Y(q, v - v_r, 0)
-
-(check: ``5/4 (4/5 H a_r + B(v+v_r)/5 + g) - 1/4 (B(v-v_r) + g) = H a_r + B(v, v_r) + g``).
-Both are exact; the two-call form is the default (the regressor calls are the update's cost).
+**The regressor** ``Y_SL`` is built from Pinocchio's joint-torque regressor by
+polarisation, in two or three calls: see :mod:`puma_control.controllers.slotine_li_regressor`.
 
 **Discrete time.** The controller runs at the control period ``dt = t_k - t_{k-1}`` (taken
 from consecutive calls). At ``t_k`` it integrates the estimate over ``[t_{k-1}, t_k]`` with the
@@ -56,13 +44,17 @@ unchanged.
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from puma_control.controllers.base import Measurement, diagonal_of, gain_matrix
 from puma_control.controllers.joint_space_base import JointSpaceController
+from puma_control.controllers.slotine_li_regressor import (
+    REGRESSOR_METHODS,
+    combine_regressor_calls,
+    slotine_li_regressor,
+)
 from puma_control.errors import InvalidInputError
 from puma_control.model.base_parameters import BaseParameters
 from puma_control.model.base_parameters import base_parameters as find_base_parameters
@@ -73,53 +65,7 @@ from puma_control.validation import as_vector
 if TYPE_CHECKING:  # controllers do not depend on the simulation package at run time
     from puma_control.simulation.result import SimulationResult
 
-REGRESSOR_METHODS = ("two-call", "three-call")
-"""How :func:`slotine_li_regressor` combines regressor calls (see the module docstring)."""
-
-_SQRT5 = math.sqrt(5.0)
-
-
-def _combine(call, q, v, v_r, a_r, method: str, zeros: np.ndarray) -> np.ndarray:
-    if method == "two-call":
-        out = call(q, (v + v_r) / _SQRT5, 0.8 * a_r)
-        out *= 1.25
-        out -= 0.25 * call(q, v - v_r, zeros)
-        return out
-    out = call(q, v + v_r, zeros)
-    out -= call(q, v - v_r, zeros)
-    out *= 0.25
-    out += call(q, zeros, a_r)
-    return out
-
-
-def slotine_li_regressor(
-    model: RobotModel,
-    q: np.ndarray,
-    v: np.ndarray,
-    v_r: np.ndarray,
-    a_r: np.ndarray,
-    *,
-    method: str = "two-call",
-) -> np.ndarray:
-    """The Slotine–Li regressor with ``Y_SL @ model.parameters() == H a_r + C(q, v) v_r + g``.
-
-    Args:
-        model: Robot model (only its kinematics matter).
-        q: Joint positions, in [rad], shape (nq,).
-        v: Joint velocities, in [rad/s], shape (nv,).
-        v_r: Reference velocity, in [rad/s], shape (nv,).
-        a_r: Reference acceleration, in [rad/s^2], shape (nv,).
-        method: ``"two-call"`` or ``"three-call"`` (the same matrix; see the module docstring).
-
-    Returns:
-        Y_SL, shape (nv, 10 * nbodies); its columns have the units of torque per parameter.
-    """
-    if method not in REGRESSOR_METHODS:
-        raise InvalidInputError(f"method must be one of {REGRESSOR_METHODS}, got {method!r}")
-    nv = model.nv
-    q = as_vector(q, model.nq, "q")
-    v, v_r, a_r = as_vector(v, nv, "v"), as_vector(v_r, nv, "v_r"), as_vector(a_r, nv, "a_r")
-    return _combine(model.regressor, q, v, v_r, a_r, method, np.zeros(nv))
+__all__ = ["REGRESSOR_METHODS", "SlidingAdaptive", "slotine_li_regressor"]
 
 
 class SlidingAdaptive(JointSpaceController):
@@ -270,7 +216,7 @@ class SlidingAdaptive(JointSpaceController):
         """
         dt = self._advance(t, measurement)
         q, v, v_r, a_r = self._sliding(t, measurement)
-        y_sl = _combine(self._call, q, v, v_r, a_r, self.regressor_method, self._zeros)
+        y_sl = combine_regressor_calls(self._call, q, v, v_r, a_r, self.regressor_method, self._zeros)
         if self._columns is not None:
             y_sl = y_sl[:, self._columns]
         s = self._s
