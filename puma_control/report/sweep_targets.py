@@ -105,9 +105,9 @@ def _targets() -> dict[str, SweepTarget]:
         SweepTarget(
             "claims-monte-carlo",
             "the model-mismatch claims (C02, C19, C23, C33) on a plant drawn around the true PUMA: holds or not",
-            claims_monte_carlo.mismatch_claims_point,
+            claims_monte_carlo.mismatch_claims_measurements,
             claims_monte_carlo.DEFAULTS,
-            "C19_displacement_mm",
+            "C19:impedance-wall:displacement_along_push_true_mm",
             claims_monte_carlo.monte_carlo_figures,
             claims_monte_carlo.monte_carlo_summary,
         ),

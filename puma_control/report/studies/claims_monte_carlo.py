@@ -1,20 +1,19 @@
-"""The Monte Carlo of the model-mismatch claims: each one's runs on a given plant.
+"""The Monte Carlo of the model-mismatch claims: each one's study runs on a drawn plant.
 
 The claims whose verdict depends on how the plant differs from the controller's planar-COM
-model, with the condition each is held to in the claims table:
+model. Each ``measure`` runs the claim's study (its quick runs, as ``reproduce --quick`` does)
+with the drawn plant in the place of the study's true plant and returns the fields of the
+study's metrics those runs give; the verdict is the registered claim's check on them
+(:mod:`puma_control.report.monte_carlo`):
 
-- C02, computed torque fails to track on the mismatched plant: RMS joint error > 10 x the
-  matched (planar plant) RMS; the computed-torque study's trajectory and gains, 2 s runs.
-- C19, impedance: the 20 N wall's displacement falls short of ``F / K_xx = 200`` mm by more
-  than 1 mm; the impedance study's moving wall (shortened ramp: 0.5-2.5 s, 6 s in all).
-- C23, impedance: the plant's 20 N step overshoots the planar plant's by more than 1
-  percentage point (shortened step run: step at 0.5 s, 3.5 s in all).
-- C33, hybrid force control: the steady-state force error (mean over the last 0.5 s) is
-  non-zero, ``|e| > 0.05`` N, for K_df = 100 and 1000 (shortened 3 s runs).
+- C02 (``ct-mismatched`` against ``ct-matched``): computed torque on the first 2 s of the
+  joint trajectory, the RMS joint error and the largest Cartesian error;
+- C19 (``impedance-wall``): the moving wall ramped to 20 N over 0.5-2.5 s, 6 s in all;
+- C23 (``impedance-step``): the 20 N step at 0.5 s, 3.5 s in all;
+- C33 (``hybrid-force``): K_df = 100 and 1000 N s/m, 3 s runs.
 
-Each ``measure`` runs the study's controller, reference and environment unchanged, with only
-the plant replaced; the planar-plant references (C02's matched RMS, C23's planar overshoot)
-are computed once per process.
+The planar-plant runs the checks compare against (C02's matched run, C23's planar step) do
+not depend on the draw; they run once per process.
 """
 
 from __future__ import annotations
@@ -24,167 +23,110 @@ from functools import cache
 import numpy as np
 from matplotlib.figure import Figure
 
-from puma_control.analysis.metrics import step_response
-from puma_control.controllers.computed_torque import ComputedTorque
-from puma_control.controllers.hybrid_force import HybridForceMotion
-from puma_control.environment import AppliedWrench, PrescribedForceWall, Ramp, Step
-from puma_control.model.protocol import RobotModel
-from puma_control.report.monte_carlo import MonteCarloClaim
-from puma_control.report.setups import joint_tracking_metrics, report_joint_trajectory
-from puma_control.report.studies import computed_torque, force_control, hybrid_force, impedance
-from puma_control.robots.puma560 import load_puma
-from puma_control.simulation.simulator import Simulator
+from puma_control.model.pinocchio_model import PinocchioModel
+from puma_control.report.monte_carlo import Measured, MonteCarloClaim
+from puma_control.report.setups import joint_tracking
+from puma_control.report.studies import computed_torque, hybrid_force, impedance, impedance_step, impedance_wall
 
-CT_DURATION = 2.0
-"""Computed-torque run length, in [s] (the study's quick run)."""
-HYBRID_DURATION = 3.0
-"""Hybrid run length, in [s] (the study's quick run)."""
+STEP_FORCE = impedance.WALL_FORCE
+"""C23's step, in [N] (the study's 20 N step)."""
+KDF_VALUES = (100.0, 1000.0)
+"""C33's force damping values, in [N s/m]."""
 
 
-def computed_torque_rms(plant: RobotModel) -> float:
-    """RMS joint error [rad] of the computed-torque study's controller on ``plant``.
+def computed_torque_tracking(plant: PinocchioModel | str) -> dict[str, float]:
+    """The flat :class:`~puma_control.report.setups.JointTrackingMetrics` of the computed-torque
+    study's quick run on ``plant`` (errors in [rad] and [m]).
 
     Args:
-        plant: The simulated robot.
+        plant: The simulated robot, or ``"planar"`` / ``"true"``.
     """
-    reference = report_joint_trajectory()
-    controller = ComputedTorque(load_puma("planar"), reference, kp=computed_torque.KP, kd=computed_torque.KD)
-    result = Simulator(plant, controller, dt=computed_torque.DT).run(CT_DURATION, q0=reference.evaluate(0.0).position)
-    return joint_tracking_metrics(result, plant)["rms_error_joints_rad"]
+    result, model, _ = computed_torque.run_computed_torque(plant, quick=True)
+    return dict(joint_tracking(result, model).flat())
 
 
 @cache
-def matched_rms() -> float:
-    """C02's reference: the RMS joint error on the planar plant, in [rad]."""
-    return computed_torque_rms(load_puma("planar"))
+def _matched_tracking() -> dict[str, float]:
+    return computed_torque_tracking("planar")
 
 
-def _impedance_controller(q0: np.ndarray):
-    model = load_puma("planar")
-    return impedance._controller(model, q0), model
-
-
-def wall_displacement_mm(plant: RobotModel) -> float:
-    """The impedance study's wall run on ``plant``: the flange's final displacement along the
-    push, in [mm] (mean over the last 0.5 s).
+def wall_values(plant: PinocchioModel | str) -> dict[str, float]:
+    """The ``impedance-wall`` fields of the quick wall run on ``plant`` as the true plant
+    (displacements in [mm], force in [N]).
 
     Args:
-        plant: The simulated robot.
+        plant: The simulated robot, or ``"planar"`` / ``"true"``.
     """
-    q0 = impedance.report_start_configuration()
-    controller, model = _impedance_controller(q0)
-    wall = PrescribedForceWall(
-        model.frame_position(q0), impedance.PUSH_DIRECTION, Ramp(0.5, 2.5, 0.0, impedance.WALL_FORCE)
-    )
-    result = Simulator(plant, controller, dt=impedance.DT, environment=[wall]).run(6.0, q0=q0)
-    tail = result.t >= result.t[-1] - 0.5
-    return float(1e3 * (result.ee_position[tail].mean(axis=0) - result.ee_position[0]) @ impedance.PUSH_DIRECTION)
+    result, _ = impedance.run_impedance_wall(plant, quick=True)
+    return {
+        "displacement_expected_mm": impedance_wall.DISPLACEMENT_EXPECTED_MM,
+        **impedance_wall.wall_run_values("true", result),
+    }
 
 
-def step_overshoot_percent(plant: RobotModel) -> float:
-    """The impedance study's 20 N step (shortened) on ``plant``: percent overshoot of the
-    displacement along the push.
+def step_values(plant: PinocchioModel | str, label: str) -> dict[str, float]:
+    """The ``impedance-step`` fields of the quick 20 N step run on ``plant``, labelled ``label``
+    (overshoot in [%], peak time in [s], Hp_xx at the peak in [kg]).
 
     Args:
-        plant: The simulated robot.
+        plant: The simulated robot, or ``"planar"`` / ``"true"``.
+        label: ``"true_20N"`` or ``"planar_20N"``.
     """
-    q0 = impedance.report_start_configuration()
-    controller, _ = _impedance_controller(q0)
-    force = impedance.WALL_FORCE
-    disturbance = AppliedWrench(Step(0.5, np.zeros(3), force * impedance.PUSH_DIRECTION), name="step_force")
-    result = Simulator(plant, controller, dt=impedance.DT, environment=[disturbance]).run(3.5, q0=q0)
-    x = (result.ee_position - result.ee_position[0]) @ impedance.PUSH_DIRECTION
-    return float(
-        step_response(result.t, x, t_step=0.5, y_initial=0.0, y_final=force / impedance.STIFFNESS[0]).overshoot
-    )
+    result, _ = impedance.run_impedance_step(plant, STEP_FORCE, quick=True)
+    return impedance_step.step_run_values(label, result)
 
 
 @cache
-def planar_overshoot_percent() -> float:
-    """C23's reference: the planar plant's 20 N step overshoot, in [%]."""
-    return step_overshoot_percent(load_puma("planar"))
+def _planar_step() -> dict[str, float]:
+    return step_values("planar", "planar_20N")
 
 
-def hybrid_steady_state_error_N(plant: RobotModel, kdf: float) -> float:
-    """The hybrid study's run (shortened) on ``plant`` with force damping ``kdf``: the mean
-    force error ``f_d - f`` over the last 0.5 s, in [N].
+def hybrid_values(plant: PinocchioModel | str) -> dict[str, float]:
+    """The ``hybrid-force`` fields of the quick K_df = 100 and 1000 runs on ``plant`` as the
+    true plant (``true_kdf100_*``, ``true_kdf1000_*``: the runs' HybridRunMetrics).
 
     Args:
-        plant: The simulated robot.
-        kdf: Force damping K_df, in [N s/m].
+        plant: The simulated robot, or ``"planar"`` / ``"true"``.
     """
-    setup = force_control.force_study_setup()
-    controller = HybridForceMotion(
-        load_puma("planar"),
-        setup.reference,
-        hybrid_force.DESIRED_FORCE,
-        force_direction=force_control.PUSH_DIRECTION,
-        position_selection=hybrid_force.POSITION_SELECTION,
-        force_selection=hybrid_force.FORCE_SELECTION,
-        rotation=hybrid_force.ROTATION,
-        kdf=kdf,
-        kp=hybrid_force.GAINS["kp"],
-        kd=hybrid_force.GAINS["kd"],
-        kf=hybrid_force.GAINS["kf"],
-    )
-    simulator = Simulator(plant, controller, dt=force_control.DT, environment=[setup.wall()])
-    result = simulator.run(HYBRID_DURATION, q0=setup.q0)
-    error = hybrid_force.DESIRED_FORCE - result.contact_force @ force_control.PUSH_DIRECTION
-    return float(np.mean(error[result.t >= result.t[-1] - 0.5]))
+    out: dict[str, float] = {}
+    for kdf in KDF_VALUES:
+        result, _ = hybrid_force.run_hybrid_force(plant, kdf, duration=hybrid_force.QUICK_DURATION)
+        out.update({f"true_kdf{kdf:g}_{k}": v for k, v in hybrid_force.hybrid_metrics(result).flat().items()})
+    return out
 
 
-def _c02(plant: RobotModel) -> dict[str, float]:
-    return {"rms_error_rad": computed_torque_rms(plant), "matched_rms_error_rad": matched_rms()}
+def _c02(plant: PinocchioModel) -> Measured:
+    return {"ct-matched": _matched_tracking(), "ct-mismatched": computed_torque_tracking(plant)}
 
 
-def _c23(plant: RobotModel) -> dict[str, float]:
-    return {"overshoot_percent": step_overshoot_percent(plant), "planar_overshoot_percent": planar_overshoot_percent()}
+def _c19(plant: PinocchioModel) -> Measured:
+    return {"impedance-wall": wall_values(plant)}
 
 
-def _c33(plant: RobotModel) -> dict[str, float]:
-    return {f"error_kdf{k:g}_N": hybrid_steady_state_error_N(plant, k) for k in (100.0, 1000.0)}
+def _c23(plant: PinocchioModel) -> Measured:
+    return {"impedance-step": {**_planar_step(), **step_values(plant, "true_20N")}}
+
+
+def _c33(plant: PinocchioModel) -> Measured:
+    return {"hybrid-force": hybrid_values(plant)}
 
 
 MISMATCH_CLAIMS = (
-    MonteCarloClaim(
-        "C02",
-        "Computed torque with the planar model fails to track the mismatched plant accurately",
-        "RMS > 10 x matched RMS",
-        _c02,
-        lambda n: n["rms_error_rad"] > 10.0 * n["matched_rms_error_rad"],
-    ),
-    MonteCarloClaim(
-        "C19",
-        "Impedance control: the wall's displacement falls short of F/K = 200 mm",
-        "200 mm - d > 1 mm",
-        lambda plant: {"displacement_mm": wall_displacement_mm(plant)},
-        lambda n: 200.0 - n["displacement_mm"] > 1.0,
-    ),
-    MonteCarloClaim(
-        "C23",
-        "Impedance control, 20 N step: the plant overshoots more than the planar plant",
-        "overshoot > planar + 1 point",
-        _c23,
-        lambda n: n["overshoot_percent"] > n["planar_overshoot_percent"] + 1.0,
-    ),
-    MonteCarloClaim(
-        "C33",
-        "Hybrid control without an integral term leaves a steady-state force error",
-        "|error| > 0.05 N at K_df = 100 and 1000",
-        _c33,
-        lambda n: min(abs(n["error_kdf100_N"]), abs(n["error_kdf1000_N"])) > 0.05,
-    ),
+    MonteCarloClaim("C02", _c02),
+    MonteCarloClaim("C19", _c19),
+    MonteCarloClaim("C23", _c23),
+    MonteCarloClaim("C33", _c33),
 )
 """The claims of the Monte Carlo, in the report's order."""
 
 
 DEFAULTS = {"mass_spread": 0.2, "inertia_spread": 0.2, "com_offset": 0.02, "plant": 0}
-"""Parameters of :func:`mismatch_claims_point`: relative mass and inertia spreads, COM
+"""Parameters of :func:`mismatch_claims_measurements`: relative mass and inertia spreads, COM
 offset half-width [m]; ``plant = -1`` evaluates the nominal true plant instead of a draw."""
 
 
-def mismatch_claims_point(values, seed: int) -> dict[str, float]:
-    """Evaluate :data:`MISMATCH_CLAIMS` on the plant drawn with ``seed`` (the sweep target).
+def mismatch_claims_measurements(values, seed: int) -> dict[str, float]:
+    """Measure :data:`MISMATCH_CLAIMS`' numbers on the plant drawn with ``seed`` (the sweep target).
 
     Args:
         values: Any of :data:`DEFAULTS`' names -> value.
@@ -204,7 +146,7 @@ def monte_carlo_figures(table) -> dict[str, Figure]:
     interval.
 
     Args:
-        table: A :class:`~puma_control.sweeps.table.SweepTable` of :func:`mismatch_claims_point`.
+        table: A :class:`~puma_control.sweeps.table.SweepTable` of :func:`mismatch_claims_measurements`.
     """
     from puma_control.report.monte_carlo import claim_fractions
 
@@ -224,14 +166,13 @@ def monte_carlo_figures(table) -> dict[str, Figure]:
 
 
 def monte_carlo_summary(table) -> str:
-    """The Monte Carlo table in Markdown: for each claim the plants where it holds, the
-    fraction and its Wilson 95 % interval.
+    """The Monte Carlo table in Markdown: for each claim the plants where its check passes,
+    the fraction and its Wilson 95 % interval.
 
     Args:
-        table: A :class:`~puma_control.sweeps.table.SweepTable` of :func:`mismatch_claims_point`.
+        table: A :class:`~puma_control.sweeps.table.SweepTable` of :func:`mismatch_claims_measurements`.
     """
     from puma_control.report.monte_carlo import claim_fractions, markdown_table
-    from puma_control.report.registry import all_claims
 
     spread = {
         name: table.rows[0].point.values.get(name, DEFAULTS[name])
@@ -240,7 +181,7 @@ def monte_carlo_summary(table) -> str:
     head = (
         f"Model-mismatch claims over {len(table.rows)} plants drawn around the true PUMA (masses +-{100 * spread['mass_spread']:g} %, "
         f"inertias +-{100 * spread['inertia_spread']:g} %, COM offsets +-{100 * spread['com_offset']:g} cm; "
-        f"{table.count('diverged')} diverged, {table.count('error')} failed, counted as not holding):"
+        f"{table.count('diverged')} diverged, {table.count('error')} failed, counted as not holding), each decided by "
+        "the claim's own check on its study's quick runs with the drawn plant as the true plant:"
     )
-    registered = {claim.key: (claim.where, claim.report_value) for claim in all_claims()}
-    return head + "\n\n" + markdown_table(claim_fractions(table, MISMATCH_CLAIMS), registered)
+    return head + "\n\n" + markdown_table(claim_fractions(table, MISMATCH_CLAIMS))

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from puma_control.analysis.figures import cartesian_path_figure, joint_error_figure, joint_tracking_figure
 from puma_control.controllers.computed_torque import ComputedTorque
+from puma_control.model.pinocchio_model import PinocchioModel
 from puma_control.model.protocol import RobotModel
 from puma_control.report.claims import Claim, Metrics, Verdict
 from puma_control.report.defaults import DT, joint_run_duration
@@ -42,12 +43,13 @@ SETUP = (
 
 
 def run_computed_torque(
-    plant_variant: str, model_variant: str = "planar", *, payload: float = 0.0, quick: bool = False
+    plant_variant: str | PinocchioModel, model_variant: str = "planar", *, payload: float = 0.0, quick: bool = False
 ) -> tuple[SimulationResult, RobotModel, float]:
     """Run computed torque on the shared joint trajectory.
 
     Args:
-        plant_variant: ``"true"`` or ``"planar"`` PUMA as the plant.
+        plant_variant: ``"true"`` or ``"planar"`` PUMA as the plant, or a plant model (the
+            claims Monte Carlo's drawn plants).
         model_variant: The controller's model.
         payload: Unknown point mass at the flange, in [kg] (plant only).
         quick: Run only the first 2 s of the same trajectory (tests).
@@ -56,7 +58,7 @@ def run_computed_torque(
         ``(result, plant, wall_time [s])``.
     """
     reference = report_joint_trajectory()
-    plant = load_puma(plant_variant)
+    plant = load_puma(plant_variant) if isinstance(plant_variant, str) else plant_variant
     if payload:
         plant = plant.with_payload(payload)
     controller = ComputedTorque(load_puma(model_variant), reference, kp=KP, kd=KD)

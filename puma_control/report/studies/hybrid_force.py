@@ -22,6 +22,7 @@ import numpy as np
 from puma_control.analysis.force_figures import force_tracking_figure, normalised_errors_figure
 from puma_control.analysis.signal_measures import decay_rate, phase_deg
 from puma_control.controllers.hybrid_force import HybridForceMotion
+from puma_control.model.pinocchio_model import PinocchioModel
 from puma_control.report.prose import joined, render_notes
 from puma_control.report.registry import Results, Study, StudyRun, register
 from puma_control.report.setups import timed
@@ -64,7 +65,7 @@ REPORT_VALUES = {
 
 
 def run_hybrid_force(
-    plant_variant: str,
+    plant_variant: str | PinocchioModel,
     kdf: float,
     *,
     ki: float = 0.0,
@@ -75,7 +76,8 @@ def run_hybrid_force(
     """One hybrid run (planar controller model).
 
     Args:
-        plant_variant: ``"true"`` or ``"planar"`` plant.
+        plant_variant: ``"true"`` or ``"planar"`` plant, or a plant model (the claims Monte
+            Carlo's drawn plants).
         kdf: Force damping K_df, in [N s/m] (times I).
         ki: Integral force gain, in [1/s] (times I); 0 (off) in the report's runs.
         duration: Run length, in [s].
@@ -102,7 +104,7 @@ def run_hybrid_force(
         **GAINS,  # type: ignore[arg-type]
     )
     simulator = Simulator(
-        load_puma(plant_variant),
+        load_puma(plant_variant) if isinstance(plant_variant, str) else plant_variant,
         controller,
         dt=DT,
         control_period=control_period,

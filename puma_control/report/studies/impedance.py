@@ -34,6 +34,7 @@ from scipy.optimize import brentq
 
 from puma_control.controllers.impedance import TaskSpaceImpedance
 from puma_control.environment import AppliedWrench, PrescribedForceWall, Ramp, Step
+from puma_control.model.pinocchio_model import PinocchioModel
 from puma_control.model.protocol import RobotModel
 from puma_control.model.task_space import task_space_dynamics
 from puma_control.report.defaults import DT
@@ -165,28 +166,33 @@ def _controller(model: RobotModel, q0: np.ndarray) -> TaskSpaceImpedance:
     return TaskSpaceImpedance(model, Constant(model.frame_position(q0)), np.diag(STIFFNESS), DAMPING)
 
 
-def impedance_plant(variant: str, payload: float, payload_com: np.ndarray | None = None) -> RobotModel:
+def impedance_plant(variant: str | PinocchioModel, payload: float, payload_com: np.ndarray | None = None) -> RobotModel:
     """The PUMA ``variant`` with an unknown payload.
 
     Args:
-        variant: ``"true"`` or ``"planar"``.
+        variant: ``"true"`` or ``"planar"``, or a plant model (the claims Monte Carlo's drawn plants).
         payload: Payload mass at the flange, in [kg] (0: none).
         payload_com: Its centre of mass in the flange frame, in [m], (3,) (default: the origin).
     """
-    plant = load_puma(variant)
+    plant = load_puma(variant) if isinstance(variant, str) else variant
     if not payload:
         return plant
     return plant.with_payload(payload, com=np.zeros(3) if payload_com is None else payload_com)
 
 
 def run_impedance_wall(
-    plant_variant: str, *, payload: float = 0.0, payload_com: np.ndarray | None = None, quick: bool = False
+    plant_variant: str | PinocchioModel,
+    *,
+    payload: float = 0.0,
+    payload_com: np.ndarray | None = None,
+    quick: bool = False,
 ) -> tuple[SimulationResult, float]:
     """The moving-wall run: the wall's force ramps 0 -> 20 N over 2-6 s (0.5-2.5 s quick),
     10 s (6 s quick) in all.
 
     Args:
-        plant_variant: ``"true"`` or ``"planar"`` plant; the controller uses the planar model.
+        plant_variant: ``"true"`` or ``"planar"`` plant, or a plant model; the controller uses
+            the planar model.
         payload: Mass at the flange unknown to the controller, in [kg].
         payload_com: Its centre of mass in the flange frame, in [m], (3,) (default: at the
             flange's origin, a point load at the task point).
@@ -207,13 +213,14 @@ def run_impedance_wall(
 
 
 def run_impedance_step(
-    plant_variant: str, force: float, *, configuration: np.ndarray | None = None, quick: bool = False
+    plant_variant: str | PinocchioModel, force: float, *, configuration: np.ndarray | None = None, quick: bool = False
 ) -> tuple[SimulationResult, float]:
     """A force step of ``force`` [N] along ``-x`` on the flange at 1 s (0.5 s quick), 6 s in
     all (3.5 s quick), from ``configuration`` (default: the report's start).
 
     Args:
-        plant_variant: ``"true"`` or ``"planar"`` plant; the controller uses the planar model.
+        plant_variant: ``"true"`` or ``"planar"`` plant, or a plant model; the controller uses
+            the planar model.
         force: The step's size, in [N].
         configuration: Start joint positions, in [rad], (3,).
         quick: Shortened run.

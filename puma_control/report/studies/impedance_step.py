@@ -52,6 +52,24 @@ def step_measures(result: SimulationResult, force: float) -> tuple[float, float,
     return response.overshoot, response.peak_time, float(result.telemetry["task_inertia"][peak, 0, 0])
 
 
+def step_run_values(label: str, result: SimulationResult) -> dict[str, float]:
+    """One step run's fields of :class:`StepMetrics`.
+
+    Args:
+        label: The run's label, ending in its force (``"true_20N"``, ``"planar_2N"``).
+        result: The run.
+
+    Returns:
+        ``overshoot_<label>_percent``, ``peak_time_<label>_s`` and ``hp_xx_at_peak_<label>_kg``.
+    """
+    overshoot, peak_time, hp_peak = step_measures(result, WALL_FORCE if label.endswith("20N") else SMALL_FORCE)
+    return {
+        f"overshoot_{label}_percent": overshoot,
+        f"peak_time_{label}_s": peak_time,
+        f"hp_xx_at_peak_{label}_kg": hp_peak,
+    }
+
+
 def linear_overshoot(configuration: np.ndarray, duration: float) -> tuple[float, np.ndarray, np.ndarray]:
     """The coupled linear model ``Hp(q) p'' + D p' + K p = f`` at ``configuration``, 2 N step.
 
@@ -91,14 +109,7 @@ def simulate(quick: bool) -> StudyRun:
     zeta = damping_ratio(DAMPING, STIFFNESS[0], mass)
     values: dict[str, float] = {}
     for label, result in results.items():
-        overshoot, peak_time, hp_peak = step_measures(result, WALL_FORCE if label.endswith("20N") else SMALL_FORCE)
-        values.update(
-            {
-                f"overshoot_{label}_percent": overshoot,
-                f"peak_time_{label}_s": peak_time,
-                f"hp_xx_at_peak_{label}_kg": hp_peak,
-            }
-        )
+        values.update(step_run_values(label, result))
     metrics = StepMetrics(
         hp_xx_start_kg=mass,
         damping_ratio_scalar=zeta,

@@ -27,6 +27,7 @@ from puma_control.report.studies.impedance import (
 )
 from puma_control.report.typed_metrics import StudyMetrics
 from puma_control.robots.puma560 import load_puma
+from puma_control.simulation.result import SimulationResult
 
 GRAVITY = 9.81
 """Gravitational acceleration, in [m/s^2] (the sag's prediction)."""
@@ -91,6 +92,29 @@ def tool_displacement_prediction(q_end: np.ndarray) -> float:
     return float(1e3 * (WALL_FORCE + tool_force @ PUSH_DIRECTION) / STIFFNESS[0])
 
 
+DISPLACEMENT_EXPECTED_MM = 1e3 * WALL_FORCE / STIFFNESS[0]
+"""``F / K_xx``: the static displacement the impedance promises, in [mm]."""
+
+
+def wall_run_values(label: str, result: SimulationResult) -> dict[str, float]:
+    """One wall run's fields of :class:`WallMetrics` (mean over the last 0.5 s).
+
+    Args:
+        label: The run's label in the field names (``"true"``, ``"planar"``, ``"payload"``).
+        result: The run.
+
+    Returns:
+        ``displacement_along_push_<label>_mm``, ``z_displacement_<label>_mm`` and
+        ``wall_force_final_<label>_N``.
+    """
+    final = final_displacement(result)
+    return {
+        f"displacement_along_push_{label}_mm": float(1e3 * final @ PUSH_DIRECTION),
+        f"z_displacement_{label}_mm": float(1e3 * final[2]),
+        f"wall_force_final_{label}_N": float(result.contact_force[-1] @ -PUSH_DIRECTION),
+    }
+
+
 def simulate(quick: bool) -> StudyRun:
     """``impedance-wall``.
 
@@ -106,14 +130,11 @@ def simulate(quick: bool) -> StudyRun:
     results = {label: result for label, (result, _) in runs.items()}
     values: dict[str, float] = {}
     for label, result in results.items():
-        final = final_displacement(result)
-        values[f"displacement_along_push_{label}_mm"] = float(1e3 * final @ PUSH_DIRECTION)
-        values[f"z_displacement_{label}_mm"] = float(1e3 * final[2])
-        values[f"wall_force_final_{label}_N"] = float(result.contact_force[-1] @ -PUSH_DIRECTION)
+        values.update(wall_run_values(label, result))
     q0 = report_start_configuration()
     metrics = WallMetrics(
         hp_xx_start_kg=float(task_space_dynamics(load_puma("planar"), q0, np.zeros(3)).inertia[0, 0]),
-        displacement_expected_mm=1e3 * WALL_FORCE / STIFFNESS[0],
+        displacement_expected_mm=DISPLACEMENT_EXPECTED_MM,
         z_sag_expected_payload_mm=-1e3 * PAYLOAD_MASS * GRAVITY / STIFFNESS[2],
         displacement_along_push_payload_tool_predicted_mm=tool_displacement_prediction(results["payload_tool"].q[-1]),
         **values,
