@@ -1,45 +1,77 @@
-"""The Monte Carlo of the claims: aggregation over plants and the claims' runs on a plant."""
+"""The Monte Carlo of the claims: aggregation over plants, and verdicts that are the
+registered claims' own checks on the numbers of the claims' study runs on a drawn plant."""
 
 from __future__ import annotations
 
-import numpy as np
+from dataclasses import dataclass
+
 import pytest
 
-from puma_control.errors import InvalidInputError
+from puma_control.errors import ClaimError, InvalidInputError
 from puma_control.model.plant_sampling import sample_plant
-from puma_control.report.monte_carlo import MonteCarloClaim, claim_fractions, claims_point, markdown_table
-from puma_control.report.studies.claims_monte_carlo import wall_displacement_mm
+from puma_control.report.claims import Claim, Metrics, Verdict
+from puma_control.report.monte_carlo import (
+    MonteCarloClaim,
+    claim_fractions,
+    claim_verdict,
+    claims_point,
+    markdown_table,
+    measured_numbers,
+)
+from puma_control.report.studies import claims_monte_carlo, impedance_wall
+from puma_control.report.typed_metrics import StudyMetrics
 from puma_control.robots.puma560 import load_puma
 from puma_control.sweeps import Grid, RandomDesign, run_sweep
+from puma_control.sweeps.design import Point
+from puma_control.sweeps.runner import evaluate_point
 from puma_control.sweeps.table import SweepTable
 
 NOMINAL_MASS = float(load_puma("true").body_masses.sum())
+C19_SEED = 5
+"""A drawn plant whose unmodelled gravity pushes the flange 10 mm further than F/K."""
 
 
-def _heavier(plant) -> dict[str, float]:
-    return {"mass_kg": float(plant.body_masses.sum())}
+@dataclass(frozen=True, kw_only=True)
+class MassMetrics(StudyMetrics):
+    """Test metrics: the plant's total mass [kg] and a nested copy."""
+
+    total_mass_kg: float
 
 
-HEAVIER = MonteCarloClaim(
-    "X1", "the plant is heavier than nominal", "total mass > nominal", _heavier, lambda n: n["mass_kg"] > NOMINAL_MASS
-)
+def check_heavier(m: Metrics) -> Verdict:
+    """The test claim's check: the plant is heavier than nominal.
+
+    Args:
+        m: The metrics.
+    """
+    mass = m.get("mass", MassMetrics).total_mass_kg
+    return Verdict(f"{mass:.2f} kg", "total mass > nominal", mass > NOMINAL_MASS)
+
+
+def _heavier(plant) -> dict[str, dict[str, float]]:
+    return {"mass": {"total_mass_kg": float(plant.body_masses.sum())}}
+
+
+HEAVIER = MonteCarloClaim("X1", _heavier, Claim("X1", "Fig. 0", "heavier", "1 kg", check_heavier))
 
 
 def _heavier_point(values, seed):
     return claims_point(values, seed, claims=(HEAVIER,))
 
 
-def test_fractions_count_the_plants_and_give_a_wilson_interval():
+def test_fractions_count_the_plants_the_check_passes_on_with_a_wilson_interval():
     table = run_sweep(_heavier_point, RandomDesign({}, samples=60, seed=3, fixed={"com_offset": 0.02}), progress=False)
     (fraction,) = claim_fractions(table, (HEAVIER,))
-    masses = table.column("X1_mass_kg")
+    masses = table.column("X1:mass:total_mass_kg")
     assert fraction.plants == 60 and fraction.held == int((masses > NOMINAL_MASS).sum())
     assert fraction.low < 0.5 < fraction.high  # uniform mass factors: heavier half of the time
     assert 0.0 < fraction.low < fraction.fraction < fraction.high < 1.0
-    assert "| X1 | Fig. 0 | 1 kg |" in markdown_table([fraction], {"X1": ("Fig. 0", "1 kg")})
+    assert fraction.condition == "total mass > nominal"
+    assert "| X1 | Fig. 0 | 1 kg | heavier | total mass > nominal |" in markdown_table([fraction])
     # The nominal plant (plant = -1) is not a draw.
     nominal = claims_point({"plant": -1}, 0, claims=(HEAVIER,))
-    assert nominal["X1_mass_kg"] == pytest.approx(NOMINAL_MASS) and nominal["X1_holds"] == 0.0
+    assert nominal["X1:mass:total_mass_kg"] == pytest.approx(NOMINAL_MASS)
+    assert not claim_verdict(HEAVIER, measured_numbers(nominal, "X1")).passed
 
 
 def test_rows_that_did_not_finish_count_as_not_holding():
@@ -51,21 +83,54 @@ def test_rows_that_did_not_finish_count_as_not_holding():
         claim_fractions(SweepTable((), []), (HEAVIER,))
 
 
+def test_a_check_reading_a_field_the_monte_carlo_does_not_measure_is_an_error_naming_it():
+    def reads_more(m: Metrics) -> Verdict:
+        run = m.get("impedance-wall", impedance_wall.WallMetrics)
+        return Verdict("", "", run.displacement_along_push_true_mm > run.z_displacement_payload_mm)
+
+    claim = MonteCarloClaim("X2", claims_monte_carlo._c19, Claim("X2", "-", "-", "-", reads_more))
+    measured = {"impedance-wall": {"displacement_along_push_true_mm": 200.0}}
+    with pytest.raises(ClaimError, match="z_displacement_payload_mm"):
+        claim_verdict(claim, measured)
+    with pytest.raises(ClaimError, match="'hybrid-force'"):
+        claim_verdict(MonteCarloClaim("C33", claims_monte_carlo._c33), measured)
+
+
+def _c19_point(values, seed):
+    c19 = next(claim for claim in claims_monte_carlo.MISMATCH_CLAIMS if claim.key == "C19")
+    return claims_point(values, seed, claims=(c19,))
+
+
+def test_the_verdict_is_the_registered_check_so_changing_the_check_changes_it(monkeypatch):
+    """One drawn plant, evaluated both ways: with C19's check as registered, and with the
+    check's tolerance changed (as the claims' mutation testing would)."""
+    c19 = next(claim for claim in claims_monte_carlo.MISMATCH_CLAIMS if claim.key == "C19")
+    assert c19.claim.check is impedance_wall.check_true
+    row = evaluate_point(_c19_point, Point.make(0, {}, C19_SEED))
+    table = SweepTable((), [row])
+    displacement = row.metrics["C19:impedance-wall:displacement_along_push_true_mm"]
+    # The plant's unmodelled gravity pushes the flange further than F/K: not "short of" it.
+    assert displacement - impedance_wall.DISPLACEMENT_EXPECTED_MM > 1.0
+    assert [f.held for f in claim_fractions(table, (c19,))] == [0]
+    monkeypatch.setattr(impedance_wall, "DISPLACEMENT_TOLERANCE_MM", -20.0)
+    assert [f.held for f in claim_fractions(table, (c19,))] == [1]
+    assert claim_verdict(c19, measured_numbers(row.metrics, "C19")).passed
+
+
 def test_c19_displacement_is_exact_on_the_true_plant_and_moves_with_gravity_errors():
     # The true and planar PUMA share their gravity torques: at rest the flange gives way by F/K.
-    assert wall_displacement_mm(load_puma("true")) == pytest.approx(200.0, abs=0.05)
+    nominal = claims_monte_carlo.wall_values("true")
+    assert nominal["displacement_along_push_true_mm"] == pytest.approx(200.0, abs=0.05)
+    assert nominal["displacement_expected_mm"] == pytest.approx(200.0)
     # A drawn plant has other gravity torques: the static balance moves by more than 1 mm.
-    plant = sample_plant(load_puma("true"), 5)
-    assert abs(wall_displacement_mm(plant) - 200.0) > 1.0
-    assert np.isfinite(plant.parameters()).all()
+    drawn = claims_monte_carlo.wall_values(sample_plant(load_puma("true"), C19_SEED))
+    assert abs(drawn["displacement_along_push_true_mm"] - 200.0) > 1.0
 
 
-def test_every_monte_carlo_claim_is_a_claim_of_the_claims_table():
+def test_every_monte_carlo_claim_is_a_registered_claim_the_theory_does_not_guarantee():
     from puma_control.report.registry import all_claims
-    from puma_control.report.studies.claims_monte_carlo import MISMATCH_CLAIMS
 
     registered = {claim.key: claim for claim in all_claims()}
-    for claim in MISMATCH_CLAIMS:
-        assert claim.key in registered
-        # Not guaranteed by the theory: these are the claims that depend on the plant.
+    for claim in claims_monte_carlo.MISMATCH_CLAIMS:
+        assert claim.claim is registered[claim.key]
         assert not registered[claim.key].guaranteed
