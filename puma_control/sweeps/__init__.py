@@ -11,7 +11,8 @@ Example:
 """
 
 from puma_control.sweeps.backends import DaskBackend, ProcessPoolBackend, SerialBackend
-from puma_control.sweeps.design import Choice, Grid, IntegerRange, LogUniform, Point, RandomDesign, Uniform
+from puma_control.sweeps.design import Grid, Point
+from puma_control.sweeps.random_design import Choice, IntegerRange, LogUniform, RandomDesign, Uniform
 from puma_control.sweeps.runner import evaluate_point, run_sweep
 from puma_control.sweeps.table import Row, SweepTable
 

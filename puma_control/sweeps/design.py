@@ -10,9 +10,9 @@ A design is an ordered, finite list of :class:`Point` s. Each point has
   runs;
 - ``id``: a short hash of ``values`` and ``seed``, the key of the resume checkpoint.
 
-:class:`Grid` is the Cartesian product of value lists; :class:`RandomDesign` draws seeded
-samples from per-parameter distributions (:class:`Uniform`, :class:`LogUniform`,
-:class:`IntegerRange`, :class:`Choice`).
+:class:`Grid` is the Cartesian product of value lists; :class:`~puma_control.sweeps.random_design.RandomDesign`
+(in :mod:`puma_control.sweeps.random_design`) draws seeded samples from per-parameter
+distributions.
 """
 
 from __future__ import annotations
@@ -80,12 +80,17 @@ class Point:
             values: Parameter name -> value.
             seed: The point's seed.
         """
-        clean = {name: _plain(value, name) for name, value in values.items()}
+        clean = {name: plain_value(value, name) for name, value in values.items()}
         return cls(index=index, values=clean, seed=int(seed), id=point_id(clean, seed))
 
 
-def _plain(value: object, name: str) -> Value:
-    """``value`` as a plain Python scalar that survives CSV and JSON unchanged."""
+def plain_value(value: object, name: str) -> Value:
+    """``value`` as a plain Python scalar that survives CSV and JSON unchanged.
+
+    Args:
+        value: A parameter value (Python or NumPy scalar, or a string).
+        name: The parameter's name, for error messages.
+    """
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
     if isinstance(value, (int, np.integer)):
@@ -102,7 +107,12 @@ def _plain(value: object, name: str) -> Value:
     )
 
 
-def _check_names(names: Sequence[str]) -> None:
+def check_parameter_names(names: Sequence[str]) -> None:
+    """Refuse parameter names that are not Python identifiers (they name table columns).
+
+    Args:
+        names: The parameter names.
+    """
     for name in names:
         if not isinstance(name, str) or not name.isidentifier():
             raise InvalidInputError(f"parameter names must be Python identifiers, got {name!r}")
@@ -137,14 +147,14 @@ class Grid:
     def __init__(self, axes: Mapping[str, Sequence[Value]], *, seed: int = 0) -> None:
         if not axes:
             raise InvalidInputError("a grid needs at least one parameter axis")
-        _check_names(list(axes))
+        check_parameter_names(list(axes))
         self._axes: dict[str, list[Value]] = {}
         for name, values in axes.items():
-            listed = [_plain(v, name) for v in np.atleast_1d(np.asarray(values, dtype=object)).tolist()]
+            listed = [plain_value(v, name) for v in np.atleast_1d(np.asarray(values, dtype=object)).tolist()]
             if not listed:
                 raise InvalidInputError(f"grid axis {name!r} has no values; give at least one")
             self._axes[name] = listed
-        self.seed = _seed(seed)
+        self.seed = check_seed(seed)
 
     @property
     def parameters(self) -> tuple[str, ...]:
@@ -170,180 +180,12 @@ class Grid:
         return {"kind": "grid", "seed": self.seed, "axes": self.axes}
 
 
-def _seed(seed: object) -> int:
+def check_seed(seed: object) -> int:
+    """``seed`` as an ``int`` >= 0 (a design's seed).
+
+    Args:
+        seed: The seed given.
+    """
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or int(seed) < 0:
         raise InvalidInputError(f"seed must be an integer >= 0, got {seed!r}")
     return int(seed)
-
-
-@dataclass(frozen=True)
-class Uniform:
-    """Uniform distribution on ``[low, high]`` (in the parameter's unit).
-
-    Attributes:
-        low: Lower end.
-        high: Upper end, > low.
-    """
-
-    low: float
-    high: float
-
-    def draw(self, rng: np.random.Generator, size: int) -> list[Value]:
-        """``size`` samples.
-
-        Args:
-            rng: Generator to draw from.
-            size: Number of samples.
-        """
-        return rng.uniform(self.low, self.high, size).tolist()
-
-
-@dataclass(frozen=True)
-class LogUniform:
-    """Log-uniform distribution on ``[low, high]``, both > 0 (for gains spanning decades).
-
-    Attributes:
-        low: Lower end, > 0.
-        high: Upper end, > low.
-    """
-
-    low: float
-    high: float
-
-    def draw(self, rng: np.random.Generator, size: int) -> list[Value]:
-        """``size`` samples.
-
-        Args:
-            rng: Generator to draw from.
-            size: Number of samples.
-        """
-        return np.exp(rng.uniform(math.log(self.low), math.log(self.high), size)).tolist()
-
-
-@dataclass(frozen=True)
-class IntegerRange:
-    """Uniform integers in ``[low, high]`` (both included).
-
-    Attributes:
-        low: Smallest value.
-        high: Largest value, >= low.
-    """
-
-    low: int
-    high: int
-
-    def draw(self, rng: np.random.Generator, size: int) -> list[Value]:
-        """``size`` samples.
-
-        Args:
-            rng: Generator to draw from.
-            size: Number of samples.
-        """
-        return [int(v) for v in rng.integers(self.low, self.high, size, endpoint=True)]
-
-
-@dataclass(frozen=True)
-class Choice:
-    """Uniform choice among ``options`` (numbers or strings).
-
-    Attributes:
-        options: The values to choose from, non-empty.
-    """
-
-    options: tuple[Value, ...]
-
-    def draw(self, rng: np.random.Generator, size: int) -> list[Value]:
-        """``size`` samples.
-
-        Args:
-            rng: Generator to draw from.
-            size: Number of samples.
-        """
-        return [self.options[int(i)] for i in rng.integers(0, len(self.options), size)]
-
-
-Distribution = Uniform | LogUniform | IntegerRange | Choice
-
-
-def _check_distribution(name: str, dist: object) -> None:
-    if isinstance(dist, (Uniform, LogUniform)):
-        if not (math.isfinite(dist.low) and math.isfinite(dist.high) and dist.low < dist.high):
-            raise InvalidInputError(f"parameter {name!r}: need finite low < high, got {dist}")
-        if isinstance(dist, LogUniform) and dist.low <= 0:
-            raise InvalidInputError(f"parameter {name!r}: a log-uniform range needs low > 0, got {dist}")
-    elif isinstance(dist, IntegerRange):
-        if dist.low > dist.high:
-            raise InvalidInputError(f"parameter {name!r}: need low <= high, got {dist}")
-    elif isinstance(dist, Choice):
-        if not dist.options:
-            raise InvalidInputError(f"parameter {name!r}: a choice needs at least one option")
-    else:
-        raise InvalidInputError(
-            f"parameter {name!r}: {dist!r} is not a distribution; use Uniform, LogUniform, IntegerRange or Choice"
-        )
-
-
-class RandomDesign:
-    """``samples`` seeded random points; each parameter drawn independently from its
-    distribution, each point from its own generator (see :meth:`points`).
-
-    Args:
-        distributions: Parameter name -> distribution.
-        samples: Number of points, >= 1.
-        seed: Seed of the draws and of the points' seeds.
-        fixed: Extra parameters with one value for every point (for example a control
-            period), name -> value.
-    """
-
-    def __init__(
-        self,
-        distributions: Mapping[str, Distribution],
-        samples: int,
-        *,
-        seed: int = 0,
-        fixed: Mapping[str, Value] | None = None,
-    ) -> None:
-        names = [*distributions, *(fixed or {})]
-        _check_names(names)
-        if len(set(names)) != len(names):
-            raise InvalidInputError(f"a parameter is both drawn and fixed: {names}")
-        for name, dist in distributions.items():
-            _check_distribution(name, dist)
-        if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
-            raise InvalidInputError(f"samples must be an integer >= 1, got {samples!r}")
-        self._distributions = dict(distributions)
-        self._fixed = {name: _plain(value, name) for name, value in (fixed or {}).items()}
-        self.samples = int(samples)
-        self.seed = _seed(seed)
-
-    @property
-    def parameters(self) -> tuple[str, ...]:
-        """The parameter names, drawn ones first, in column order."""
-        return (*self._distributions, *self._fixed)
-
-    def points(self) -> list[Point]:
-        """The ``samples`` points; the same seed always gives the same points, and point
-        ``i`` does not depend on ``samples`` (each point draws from its own generator,
-        ``SeedSequence(seed, spawn_key=(i, 1))``), so a larger design extends a smaller one."""
-        points = []
-        for index in range(self.samples):
-            rng = np.random.default_rng(np.random.SeedSequence(self.seed, spawn_key=(index, 1)))
-            drawn = {name: dist.draw(rng, 1)[0] for name, dist in self._distributions.items()}
-            points.append(Point.make(index, {**drawn, **self._fixed}, point_seed(self.seed, index)))
-        return points
-
-    def describe(self) -> dict[str, Any]:
-        """``{"kind": "random", "seed": ..., "samples": ..., "distributions": {...}, "fixed": {...}}``."""
-        return {
-            "kind": "random",
-            "seed": self.seed,
-            "samples": self.samples,
-            "distributions": {
-                name: {
-                    "type": type(dist).__name__,
-                    **{k: list(v) if isinstance(v, tuple) else v for k, v in vars(dist).items()},
-                }
-                for name, dist in self._distributions.items()
-            },
-            "fixed": dict(self._fixed),
-        }
