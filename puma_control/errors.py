@@ -13,7 +13,32 @@ from typing import Any
 
 
 class PumaControlError(Exception):
-    """Base class of every error raised by puma-control."""
+    """Base class of every error raised by puma-control.
+
+    Its message follows one convention: what was wrong, then ``"; "`` and what to do, the
+    last clause, which starts with a verb ("...got shape (2,); pass one value per degree of
+    freedom"). :attr:`problem` and :attr:`remedy` are the two parts.
+    """
+
+    @property
+    def problem(self) -> str:
+        """What was wrong: the message before its last ``"; "``."""
+        return split_message(str(self))[0]
+
+    @property
+    def remedy(self) -> str:
+        """What to do: the message's last clause (after its last ``"; "``), or "" if it has none."""
+        return split_message(str(self))[1]
+
+
+def split_message(message: str) -> tuple[str, str]:
+    """Split a message of the package's convention into ``(what was wrong, what to do)``.
+
+    Args:
+        message: An error's or a warning's text.
+    """
+    problem, separator, remedy = message.rpartition("; ")
+    return (problem, remedy) if separator else (message, "")
 
 
 class InvalidInputError(PumaControlError, ValueError):
@@ -117,7 +142,7 @@ def unknown_name(kind: str, name: object, known: list[str] | tuple[str, ...]) ->
     """
     shown = ", ".join(repr(k) for k in known[:40])
     more = f" (and {len(known) - 40} more)" if len(known) > 40 else ""
-    return UnknownNameError(f"unknown {kind} {name!r}; known {kind}s: {shown}{more}")
+    return UnknownNameError(f"unknown {kind} {name!r}; use one of the known {kind}s: {shown}{more}")
 
 
 class ReportError(PumaControlError):

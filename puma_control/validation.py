@@ -18,6 +18,16 @@ from puma_control.errors import InvalidInputError, PumaControlError
 _FLOAT64 = np.dtype(np.float64)
 
 
+_PLAIN_NUMBER = "pass a plain number in SI units (no unit text)"
+
+
+def _with_remedy(problem: Exception, remedy: str) -> str:
+    """``problem``'s text followed by ``; remedy`` unless it already ends with what to do (the
+    package's message convention, see :class:`~puma_control.errors.PumaControlError`)."""
+    text = str(problem)
+    return text if "; " in text else f"{text}; {remedy}"
+
+
 def _real_array(value: object, name: str, *, copy: bool = False) -> np.ndarray:
     """``value`` as a float64 array. Raises TypeError for complex input (numpy would drop the
     imaginary part with only a warning) and numpy's TypeError or ValueError for non-numbers."""
@@ -47,14 +57,14 @@ def as_vector(value: object, size: int, name: str) -> np.ndarray:
         try:
             array = _real_array(value, name)
         except (TypeError, ValueError) as exc:
-            raise InvalidInputError(f"{name} must be a numeric array of shape ({size},): {exc}") from None
+            raise InvalidInputError(f"{name} must be a numeric array of shape ({size},): {_with_remedy(exc, f'pass {size} numbers')}") from None
     if array.shape != (size,):
         raise InvalidInputError(
             f"{name} must have shape ({size},), got shape {array.shape}; pass one value per degree of freedom"
         )
     if not np.isfinite(array).all():
         bad = np.flatnonzero(~np.isfinite(array)).tolist()
-        raise InvalidInputError(f"{name} contains NaN or inf at index {bad}: {array}")
+        raise InvalidInputError(f"{name} contains NaN or inf at index {bad}: {array}; pass finite values")
     return array
 
 
@@ -88,18 +98,18 @@ def as_broadcast_vector(
     try:
         array = _real_array(value, name, copy=True)
     except (TypeError, ValueError) as exc:
-        raise error(f"{name} must be numeric: {exc}") from None
+        raise error(f"{name} must be numeric: {_with_remedy(exc, f'pass a number or {size} numbers')}") from None
     if array.ndim == 0:
         array = np.full(size, float(array))
     if array.shape != (size,):
         forms = ("a scalar", f"a vector of {size}", *other_forms)
         accepted = ", ".join(forms[:-1]) + " or " + forms[-1]
-        raise error(f"{name} must be {accepted}, got shape {array.shape}")
+        raise error(f"{name} must be {accepted}, got shape {array.shape}; pass {accepted}")
     if not np.isfinite(array).all():
-        raise error(f"{name} contains NaN or inf: {array}")
+        raise error(f"{name} contains NaN or inf: {array}; pass finite values")
     if minimum is not None and ((array <= minimum).any() if strict else (array < minimum).any()):
         bound = f"> {minimum:g}" if strict else f">= {minimum:g}"
-        raise error(f"{name} must be {bound}, got {array}")
+        raise error(f"{name} must be {bound}, got {array}; pass values {bound}")
     return array
 
 
@@ -117,11 +127,13 @@ def as_matrix(value: object, shape: tuple[int, int], name: str) -> np.ndarray:
     try:
         array = _real_array(value, name)
     except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"{name} must be a numeric array of shape {shape}: {exc}") from None
+        raise InvalidInputError(
+            f"{name} must be a numeric array of shape {shape}: {_with_remedy(exc, f'pass a {shape} array of numbers')}"
+        ) from None
     if array.shape != shape:
-        raise InvalidInputError(f"{name} must have shape {shape}, got shape {array.shape}")
+        raise InvalidInputError(f"{name} must have shape {shape}, got shape {array.shape}; pass a {shape} array")
     if not np.isfinite(array).all():
-        raise InvalidInputError(f"{name} contains NaN or inf")
+        raise InvalidInputError(f"{name} contains NaN or inf; pass finite values")
     return array
 
 
@@ -138,9 +150,9 @@ def as_finite_scalar(value: object, name: str) -> float:
     try:
         number = float(value)  # type: ignore[arg-type]
     except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a number, got {value!r}") from None
+        raise InvalidInputError(f"{name} must be a number, got {value!r}; {_PLAIN_NUMBER}") from None
     if not np.isfinite(number):
-        raise InvalidInputError(f"{name} must be finite, got {number}")
+        raise InvalidInputError(f"{name} must be finite, got {number}; pass a finite number")
     return number
 
 
@@ -158,8 +170,8 @@ def as_positive_scalar(value: object, name: str, *, allow_zero: bool = False) ->
     try:
         number = float(value)  # type: ignore[arg-type]
     except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a number, got {value!r}") from None
+        raise InvalidInputError(f"{name} must be a number, got {value!r}; {_PLAIN_NUMBER}") from None
     if not np.isfinite(number) or number < 0 or (number == 0 and not allow_zero):
         bound = ">= 0" if allow_zero else "> 0"
-        raise InvalidInputError(f"{name} must be finite and {bound}, got {number}")
+        raise InvalidInputError(f"{name} must be finite and {bound}, got {number}; pass a finite number {bound}")
     return number

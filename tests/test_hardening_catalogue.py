@@ -3,8 +3,11 @@ a row of ``docs/bad_input.md``, and this module checks that the table and the ca
 
 A case is one kind of bad input or fault, what to do to produce it, and what the user gets: a
 package error (its class and a fragment of its message), a package warning, or, for the
-command line, exit code 2 with a one-line message. Each case runs under a guard against
-hangs (:data:`GUARD_SECONDS`). Regenerate the table after adding cases with::
+command line, exit code 2 with a one-line message. Every message follows the package's
+convention (:class:`~puma_control.errors.PumaControlError`): what was wrong, ``"; "``, then
+what to do, a clause that starts with a verb of :data:`REMEDY_VERBS`; each case names a
+fragment of both parts and both are checked. Each case runs under a guard against hangs
+(:data:`GUARD_SECONDS`). Regenerate the table after adding cases with::
 
     PYTHONPATH=. python tests/test_hardening_catalogue.py
 """
@@ -23,7 +26,7 @@ from pathlib import Path
 
 import pytest
 
-from puma_control.errors import PumaControlError
+from puma_control.errors import PumaControlError, split_message
 
 CATEGORIES = ("urdf", "model", "controllers", "simulator", "results", "cli", "viewer")
 """The categories, in the order of the table; each has a module ``test_hardening_<name>.py``."""
@@ -33,6 +36,12 @@ GUARD_SECONDS = 20
 Measured on 2 busy cores, the slowest case (a 300 MB zip bomb refused from its table of
 contents) takes about 1 s and the first command-line case, which imports the command's
 modules, about 1.5 s."""
+
+REMEDY_VERBS = frozenset(
+    "add call check choose connect correct draw fix give install load lock lower merge move name pass raise "
+    "remove rename run save select simulate split swap use".split()
+)
+"""The verbs a message's what-to-do clause may start with (imperatives a user can act on)."""
 
 DOC = Path(__file__).resolve().parent.parent / "docs" / "bad_input.md"
 
@@ -57,6 +66,7 @@ class Case:
             or :class:`CommandFailed` for the command line.
         fragment: Text the message must contain.
         check: Further assertions on the raised error (for example the partial result).
+        remedy: Text the message's what-to-do part (its last clause) must contain.
     """
 
     bad_input: str
@@ -64,6 +74,7 @@ class Case:
     expected: type[BaseException]
     fragment: str
     check: Callable[[BaseException], None] | None = None
+    remedy: str = ""
 
 
 def run_cli(*args: str) -> None:
@@ -105,6 +116,21 @@ def hang_guard(seconds: int = GUARD_SECONDS) -> Iterator[None]:
         signal.signal(signal.SIGALRM, previous)
 
 
+def check_message(case: Case, message: str) -> None:
+    """Check that ``message`` says what was wrong (the case's fragment) and then what to do
+    (a last clause that starts with one of :data:`REMEDY_VERBS` and holds the case's remedy).
+
+    Args:
+        case: The case.
+        message: The error's, warning's or command line's message.
+    """
+    problem, remedy = split_message(message)
+    assert case.remedy, f"the case {case.bad_input!r} names no remedy"
+    assert case.fragment in problem, f"what was wrong: {case.fragment!r} not in {problem!r}"
+    assert remedy.split(" ", 1)[0] in REMEDY_VERBS, f"what to do: {remedy!r} does not start with a verb to act on"
+    assert case.remedy in remedy, f"what to do: {case.remedy!r} not in {remedy!r}"
+
+
 def check_case(case: Case, tmp_path: Path) -> None:
     """Run one case and check that the user gets what the catalogue says.
 
@@ -116,7 +142,9 @@ def check_case(case: Case, tmp_path: Path) -> None:
         if issubclass(case.expected, Warning):
             with pytest.warns(case.expected) as record:
                 case.action(tmp_path)
-            assert any(case.fragment in str(w.message) for w in record), [str(w.message) for w in record]
+            messages = [str(w.message) for w in record if isinstance(w.message, case.expected)]
+            assert any(case.fragment in message for message in messages), messages
+            check_message(case, next(message for message in messages if case.fragment in message))
             return
         with pytest.raises(case.expected) as info:
             case.action(tmp_path)
@@ -125,10 +153,12 @@ def check_case(case: Case, tmp_path: Path) -> None:
         assert error.code == 2, error.stderr
         lines = error.stderr.strip().splitlines()
         assert lines and "Traceback" not in error.stderr, error.stderr
-        assert case.fragment in lines[-1], error.stderr
+        assert lines[-1].startswith("puma-control"), error.stderr
+        check_message(case, lines[-1].split(": error: ", 1)[-1])
     else:
         assert isinstance(error, PumaControlError), f"{type(error).__name__} is not a package error"
-        assert case.fragment in str(error), str(error)
+        check_message(case, str(error))
+        assert (error.problem, error.remedy) == split_message(str(error))
     if case.check is not None:
         case.check(error)
 
@@ -163,7 +193,8 @@ def render_catalogue() -> str:
         "",
         "Every row is a test (`tests/test_hardening_<category>.py`, one parametrised case per row);",
         "`tests/test_hardening_catalogue.py` checks that this table matches them. Errors are the",
-        "package's own (`puma_control.errors`); the message names what was wrong and what to do.",
+        "package's own (`puma_control.errors`); the message names what was wrong, then after `; `",
+        "what to do (a clause that starts with a verb); the test checks a fragment of each part.",
         "The command line prints one line `puma-control: error: ...` and exits with code 2.",
         "Each case runs under a 20 s guard against hangs. Regenerate with",
         "`PYTHONPATH=. python tests/test_hardening_catalogue.py`.",
@@ -184,7 +215,7 @@ def render_catalogue() -> str:
     lines += [f"| **total** | **{total}** |", ""]
     number = 0
     for name, rows in cases.items():
-        lines += [f"## {name}", "", "| # | Bad input | What the user gets |", "|---|---|---|"]
+        lines += [f"## {name}", "", "| # | Bad input | What the user gets | What to do |", "|---|---|---|---|"]
         for case in rows:
             number += 1
             gets = (
@@ -192,7 +223,7 @@ def render_catalogue() -> str:
                 if case.expected.__name__ == CommandFailed.__name__  # also when run as a script
                 else f"`{case.expected.__name__}`: `{_escape(case.fragment)}`"
             )
-            lines.append(f"| {number} | {_escape(case.bad_input)} | {gets} |")
+            lines.append(f"| {number} | {_escape(case.bad_input)} | {gets} | {_escape(case.remedy)} |")
         lines.append("")
     return "\n".join(lines)
 

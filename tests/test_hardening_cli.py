@@ -41,25 +41,59 @@ def nothing_written(error):
 
 
 CASES = [
-    Case("no command", cli(), CommandFailed, "required: command"),
-    Case("unknown command", cli("simulate"), CommandFailed, "invalid choice: 'simulate'"),
-    Case("unknown option", cli("info", "--verbose"), CommandFailed, "unrecognized arguments: --verbose"),
-    Case("run without a study name", cli("run"), CommandFailed, "the following arguments are required: NAME"),
+    Case("no command", cli(), CommandFailed, "required: command", remedy="run `puma-control --help` for the usage"),
+    Case(
+        "unknown command",
+        cli("simulate"),
+        CommandFailed,
+        "invalid choice: 'simulate'",
+        remedy="run `puma-control --help` for the usage",
+    ),
+    Case(
+        "unknown option",
+        cli("info", "--verbose"),
+        CommandFailed,
+        "unrecognized arguments: --verbose",
+        remedy="run `puma-control --help` for the usage",
+    ),
+    Case(
+        "run without a study name",
+        cli("run"),
+        CommandFailed,
+        "the following arguments are required: NAME",
+        remedy="run `puma-control run --help` for the usage",
+    ),
     Case(
         "run of an unknown study",
         cli("run", "ct-perfect", "--out", "{tmp}"),
         CommandFailed,
         "unknown scenario 'ct-perfect'",
+        remedy="use one of the known scenarios",
     ),
-    Case("run --out pointing at a file", out_is_a_file, CommandFailed, "is a file; pass a folder", nothing_written),
-    Case("run --out inside a file", out_under_a_file, CommandFailed, "cannot create the --out folder", nothing_written),
-    Case("urdf --out pointing at a file", urdf_out_is_a_file, CommandFailed, "is a file; pass a folder"),
+    Case(
+        "run --out pointing at a file",
+        out_is_a_file,
+        CommandFailed,
+        "is a file",
+        nothing_written,
+        remedy="pass a folder",
+    ),
+    Case(
+        "run --out inside a file",
+        out_under_a_file,
+        CommandFailed,
+        "cannot create the --out folder",
+        nothing_written,
+        remedy="pass another folder",
+    ),
+    Case("urdf --out pointing at a file", urdf_out_is_a_file, CommandFailed, "is a file", remedy="pass a folder"),
     Case(
         "run --out into a read-only folder",
         out_read_only,
         CommandFailed,
-        "is not writable; pass another folder",
+        "is not writable",
         nothing_written,
+        remedy="pass another folder",
     ),
 ]
 

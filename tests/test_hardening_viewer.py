@@ -43,15 +43,21 @@ CASES = [
         save_html({"plant": {"name": "arm"}}),
         UnsupportedOperationError,
         "names no URDF file",
+        remedy="draw it with MeshcatViewer(plant_model).show_result(result) and the plant's model",
     ),
     Case(
         "result whose URDF file is gone",
         save_html({"plant": {"urdf": "/nonexistent/arm.urdf"}}),
         URDFFileNotFoundError,
         "not found",
+        remedy="check the path (relative paths start at",
     ),
     Case(
-        "viewer of a model built without a URDF file", viewer_of_a_model_without_urdf, UnsupportedOperationError, "URDF"
+        "viewer of a model built without a URDF file",
+        viewer_of_a_model_without_urdf,
+        UnsupportedOperationError,
+        "URDF",
+        remedy="load it with PinocchioModel.from_urdf or load_puma",
     ),
 ]
 

@@ -28,9 +28,22 @@ COMMANDS = (info, urdf, studies, reproduce, sweep, identify, replay, arms)
 """The modules whose ``register`` adds a sub-command, in the order ``--help`` lists them."""
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser whose usage errors end, like the package's errors, with what to do."""
+
+    def error(self, message: str):  # type: ignore[override]
+        """Print the usage and ``PROG: error: MESSAGE; run `PROG --help` ...``; exit with code 2.
+
+        Args:
+            message: argparse's description of the mistake.
+        """
+        self.print_usage(sys.stderr)
+        self.exit(2, f"{self.prog}: error: {message}; run `{self.prog} --help` for the usage\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``puma-control`` command."""
-    parser = argparse.ArgumentParser(prog="puma-control", description="Model-based control of robot arms on Pinocchio.")
+    parser = _Parser(prog="puma-control", description="Model-based control of robot arms on Pinocchio.")
     sub = parser.add_subparsers(dest="command", required=True)
     for command in COMMANDS:
         command.register(sub)

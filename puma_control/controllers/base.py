@@ -101,17 +101,19 @@ def gain_matrix(
             raise GainError(f"{name} must be a matrix of real numbers, got {value!r}")
         if array.shape != (size, size):
             raise GainError(
-                f"{name} must be a scalar, a vector of {size} or a {size}x{size} matrix, got shape {array.shape}"
+                f"{name} has shape {array.shape}; pass a scalar, a vector of {size} or a {size}x{size} matrix"
             )
         if not np.isfinite(array).all():
-            raise GainError(f"{name} contains NaN or inf")
+            raise GainError(f"{name} contains NaN or inf; pass finite gains")
     else:
         array = np.diag(
             as_broadcast_vector(value, size, name, other_forms=(f"a {size}x{size} matrix",), error=GainError)
         )
     if positive_definite:
         if not np.allclose(array, array.T, rtol=1e-12, atol=1e-12):
-            raise GainError(f"{name} must be symmetric, got\n{array}")
+            raise GainError(
+                f"{name} must be symmetric, got\n{array}\n; pass a symmetric matrix (or a vector of its diagonal)"
+            )
         smallest = float(np.linalg.eigvalsh(array).min())
         if smallest < 0 or (smallest == 0 and not allow_zero):
             need = "positive semi-definite" if allow_zero else "positive definite"
@@ -165,12 +167,12 @@ def joint_reference(reference, model):  # -> Trajectory
     """
     if not callable(getattr(reference, "evaluate", None)):
         raise InvalidInputError(
-            f"the reference must be a trajectory with evaluate(t) (see puma_control.trajectories), got {type(reference).__name__}"
+            f"the reference must be a trajectory with evaluate(t) (see puma_control.trajectories), got {type(reference).__name__}; pass a trajectory, e.g. Constant(q) or MinimumJerk(...)"
         )
     if getattr(reference, "dim", None) != model.nv:
         continuous = " (joint angles from the neutral configuration: continuous joints have nq > nv)"
         raise InvalidInputError(
             f"the reference has {getattr(reference, 'dim', None)} components but the model has nv = {model.nv} "
-            f"joints{continuous if model.nq != model.nv else ''}"
+            f"joints{continuous if model.nq != model.nv else ''}; pass a trajectory of {model.nv} components"
         )
     return reference

@@ -94,23 +94,27 @@ def selection_projectors(
     """
     r = as_matrix(rotation, (3, 3), "rotation")
     if not np.allclose(r.T @ r, np.eye(3), atol=1e-9) or np.linalg.det(r) < 0:
-        raise InvalidInputError(f"rotation must be a proper rotation matrix (R^T R = I, det R = +1), got\n{r}")
+        raise InvalidInputError(
+            f"rotation must be a proper rotation matrix (R^T R = I, det R = +1), got\n{r}\n; pass an orthonormal "
+            "matrix with determinant +1"
+        )
     selections = []
     for name, value in (("position_selection", position_selection), ("force_selection", force_selection)):
         s = np.asarray(value, dtype=np.float64)
         if s.shape == (3, 3):
             if np.any(s != np.diag(np.diag(s))):
-                raise InvalidInputError(f"{name} must be diagonal, got\n{s}")
+                raise InvalidInputError(f"{name} must be diagonal, got\n{s}\n; pass a vector of 0/1 entries")
             s = np.diag(s)
         if s.shape != (3,) or not np.all((s == 0.0) | (s == 1.0)):
             raise InvalidInputError(
-                f"{name} must be a diagonal of 0/1 entries (a (3,) vector or a 3x3 matrix), got {value!r}"
+                f"{name} must be a diagonal of 0/1 entries, got {value!r}; pass a (3,) vector or a 3x3 diagonal of 0 and 1"
             )
         selections.append(s)
     s_p, s_f = selections
     if np.any(s_p * s_f):
         raise InvalidInputError(
-            f"an axis cannot be both motion- and force-controlled: position_selection {s_p}, force_selection {s_f}"
+            f"an axis cannot be both motion- and force-controlled: position_selection {s_p}, force_selection {s_f}; "
+            "select each axis in one of them only"
         )
     return r @ np.diag(s_p) @ r.T, r @ np.diag(s_f) @ r.T
 
@@ -188,7 +192,7 @@ class HybridForceMotion(TaskSpaceBase):
         if not self.release_force < self.engage_force:
             raise InvalidInputError(
                 f"release_force ({self.release_force} N) must be below engage_force ({self.engage_force} N) "
-                "for hysteresis"
+                "for hysteresis; lower release_force"
             )
         if not np.any(self.omega_f):
             raise InvalidInputError(

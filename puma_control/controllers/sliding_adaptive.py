@@ -108,7 +108,7 @@ class SlidingAdaptive(JointSpaceController):
         regressor: str = "two-call",
     ) -> None:
         if regressor not in REGRESSOR_METHODS:
-            raise InvalidInputError(f"regressor must be one of {REGRESSOR_METHODS}, got {regressor!r}")
+            raise InvalidInputError(f"regressor is {regressor!r}; use one of {REGRESSOR_METHODS}")
         super().__init__(model, reference)
         nv = model.nv
         self.regressor_method = regressor
@@ -122,13 +122,15 @@ class SlidingAdaptive(JointSpaceController):
             if base_parameters.size != standard.shape[0]:
                 raise InvalidInputError(
                     f"the base-parameter set is for {base_parameters.size} standard parameters, "
-                    f"the model has {standard.shape[0]}"
+                    f"the model has {standard.shape[0]}; pass find_base_parameters(model) of this model"
                 )
             self.base = base_parameters
         elif base_parameters is False:
             self.base = None
         else:
-            raise InvalidInputError(f"base_parameters must be True, False or a BaseParameters, got {base_parameters!r}")
+            raise InvalidInputError(
+                f"base_parameters is {base_parameters!r}; pass True, False or a BaseParameters (find_base_parameters)"
+            )
         self.model_parameters = standard
         size = standard.shape[0] if self.base is None else self.base.rank
         self.adaptation_gain = gain_matrix(adaptation_gain, size, "adaptation_gain")

@@ -110,12 +110,14 @@ class SlidingRobust(JointSpaceController):
             ("dynamics", dynamics, DYNAMICS),
         ):
             if value not in allowed:
-                raise InvalidInputError(f"{name} must be one of {allowed}, got {value!r}")
+                raise InvalidInputError(f"{name} is {value!r}; use one of {allowed}")
         super().__init__(model, reference)
         nv = model.nv
         lam_matrix = gain_matrix(lam, nv, "lam")
         if np.count_nonzero(lam_matrix - np.diag(np.diag(lam_matrix))):
-            raise GainError(f"lam must be diagonal (one boundary layer per joint), got\n{lam_matrix}")
+            raise GainError(
+                f"lam must be diagonal (one boundary layer per joint), got\n{lam_matrix}\n; pass a vector of the diagonal"
+            )
         self.lam = np.diag(lam_matrix).copy()
         self.eta = as_broadcast_vector(eta, nv, "eta", minimum=0.0, strict=True, error=GainError)
         self.switching = switching

@@ -89,7 +89,7 @@ def slotine_li_regressor(
         Y_SL, shape (nv, 10 * nbodies); its columns have the units of torque per parameter.
     """
     if method not in REGRESSOR_METHODS:
-        raise InvalidInputError(f"method must be one of {REGRESSOR_METHODS}, got {method!r}")
+        raise InvalidInputError(f"method is {method!r}; use one of {REGRESSOR_METHODS}")
     nv = model.nv
     q = as_vector(q, model.nq, "q")
     v, v_r, a_r = as_vector(v, nv, "v"), as_vector(v_r, nv, "v_r"), as_vector(a_r, nv, "a_r")

@@ -46,12 +46,12 @@ def as_task_reference(reference: object, name: str = "reference"):
     if not callable(getattr(reference, "evaluate", None)):
         raise InvalidInputError(
             f"{name} must be a trajectory with evaluate(t) (see puma_control.trajectories), "
-            f"got {type(reference).__name__}"
+            f"got {type(reference).__name__}; pass a trajectory of 3 positions, e.g. Constant(p) or MinimumJerk(...)"
         )
     dim = getattr(reference, "dim", None)
     if dim != TASK_DIM:
         raise InvalidInputError(
-            f"{name} must be a task-space position trajectory of {TASK_DIM} components (world axes, [m]), got dim={dim}"
+            f"{name} must be a task-space position trajectory of {TASK_DIM} components (world axes, [m]), got dim={dim}; pass a trajectory of 3 positions"
         )
     return reference
 
@@ -89,7 +89,7 @@ def force_reference(desired_force: ProfileLike, direction: object = None) -> Cal
         axis = as_vector(direction, 3, "direction")
         length = float(np.linalg.norm(axis))
         if length < 1e-12:
-            raise InvalidInputError(f"direction must be a non-zero vector, got {axis}")
+            raise InvalidInputError(f"direction must be a non-zero vector, got {axis}; give the direction of the force")
         axis = axis / length
         return lambda t: float(profile(t)) * axis  # type: ignore[arg-type]
     if direction is not None:

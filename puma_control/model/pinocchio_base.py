@@ -36,8 +36,8 @@ def _check_one_dof_joints(model: pin.Model) -> None:
         if joint.nv != 1 or joint.nq not in _ONE_DOF_CONFIGURATIONS:
             raise InvalidInputError(
                 f"joint {model.names[joint_id]!r} of {model.name!r} is a {joint.shortname()} with nq={joint.nq}, "
-                f"nv={joint.nv}; only fixed-base arms of 1-DOF joints (revolute, prismatic, continuous) are "
-                "supported (lock the joint, or load the robot without its floating base)"
+                f"nv={joint.nv}, and only fixed-base arms of 1-DOF joints (revolute, prismatic, continuous) are "
+                "supported; lock the joint (locked_joints=...), or load the robot without its floating base"
             )
 
 
@@ -80,7 +80,9 @@ class PinocchioBase:
     ) -> None:
         _check_one_dof_joints(model)
         if model.nv == 0:
-            raise InvalidInputError(f"model {model.name!r} has no moving joint; an arm needs at least one")
+            raise InvalidInputError(
+                f"model {model.name!r} has no moving joint, and an arm needs at least one; lock fewer joints or load an arm"
+            )
         self._model = model
         self._data = model.createData()
         self.name = name or model.name

@@ -71,7 +71,7 @@ class PinocchioFrames(PinocchioBase):
                 f"q and v must have shapes (N, {model.nq}) and (N, {model.nv}), got {q.shape} and {v.shape}"
             )
         if self._check_inputs and not (np.isfinite(q).all() and np.isfinite(v).all()):
-            raise InvalidInputError("q or v contains NaN or inf")
+            raise InvalidInputError("q or v contains NaN or inf; pass finite values")
         positions, velocities = np.empty((len(q), 3)), np.empty((len(q), 3))
         forward, placement, velocity = pin.forwardKinematics, pin.updateFramePlacement, pin.getFrameVelocity
         for k in range(len(q)):
@@ -115,9 +115,7 @@ class PinocchioFrames(PinocchioBase):
         """
         force = np.asarray(f_ext, dtype=np.float64)
         if force.shape not in ((3,), (6,)):
-            raise InvalidInputError(
-                f"f_ext must be a force (3,) or a wrench (6,) in world axes, got shape {force.shape}"
-            )
+            raise InvalidInputError(f"f_ext has shape {force.shape}; pass a force (3,) or a wrench (6,) in world axes")
         force = as_vector(force, force.shape[0], "f_ext")
         jacobian = self.frame_jacobian(q, frame)
         return jacobian[: force.shape[0]].T @ force

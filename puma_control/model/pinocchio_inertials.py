@@ -26,7 +26,9 @@ def _inertia_from_parameters(parameters: np.ndarray) -> pin.Inertia:
     if parameters[0] != 0.0:
         return pin.Inertia.FromDynamicParameters(parameters)
     if np.any(parameters[1:4] != 0.0):
-        raise InvalidInputError(f"a body with zero mass cannot have a first moment m*c = {parameters[1:4]}")
+        raise InvalidInputError(
+            f"a body with zero mass cannot have a first moment m*c = {parameters[1:4]}; give it a mass or zero m*c"
+        )
     ixx, ixy, iyy, ixz, iyz, izz = parameters[4:]
     rotational = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
     return pin.Inertia(0.0, np.zeros(3), rotational)
@@ -69,7 +71,8 @@ class PinocchioInertials(PinocchioBase):
                 model.inertias[body] = _inertia_from_parameters(params[10 * (body - 1) : 10 * body])
             except RuntimeError as exc:  # Pinocchio refuses a non-positive rotational inertia
                 raise InvalidInputError(
-                    f"parameters of body {body} ({model.names[body]!r}) do not make an inertia: {exc}"
+                    f"parameters of body {body} ({model.names[body]!r}) do not make an inertia ({exc}); "
+                    "pass a positive semi-definite rotational inertia (or a mass)"
                 ) from exc
         check_body_inertias(model, allow_nonphysical=allow_nonphysical)
         return self._derived(model, parameters_changed=True)
@@ -101,7 +104,8 @@ class PinocchioInertials(PinocchioBase):
             added = pin.Inertia(mass, com, inertia)
         except RuntimeError as exc:  # Pinocchio refuses non-symmetric and non-positive inertias
             raise InvalidInputError(
-                f"payload inertia must be symmetric positive semi-definite in [kg m^2] ({exc}), got {inertia.tolist()}"
+                f"payload inertia must be symmetric positive semi-definite in [kg m^2] ({exc}), got {inertia.tolist()}; "
+                "pass the inertia about the payload's COM (a symmetric matrix with eigenvalues >= 0)"
             ) from exc
         model.inertias[parent] = model.inertias[parent] + placement.act(added)
         payload = {"mass": mass, "com": com.tolist(), "inertia": inertia.tolist(), "frame": model.frames[frame_id].name}
@@ -118,7 +122,7 @@ class PinocchioInertials(PinocchioBase):
         """
         values = as_vector(armature, self.nv, "armature")
         if (values < 0).any():
-            raise InvalidInputError(f"armature must be >= 0, got {values}")
+            raise InvalidInputError(f"armature must be >= 0, got {values}; pass rotor inertias >= 0 in [kg m^2]")
         model = pin.Model(self._model)
         model.armature = values
         return self._derived(model, armature=values.tolist())
@@ -134,9 +138,11 @@ class PinocchioInertials(PinocchioBase):
         """
         fraction = as_positive_scalar(fraction, "fraction", allow_zero=True)
         if fraction >= 1:
-            raise InvalidInputError(f"fraction must be < 1 so that masses stay positive, got {fraction}")
+            raise InvalidInputError(
+                f"fraction must be < 1 so that masses stay positive, got {fraction}; pass a fraction in [0, 1)"
+            )
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-            raise InvalidInputError(f"seed must be an integer >= 0, got {seed!r}")
+            raise InvalidInputError(f"seed must be an integer >= 0, got {seed!r}; pass a whole number >= 0")
         rng = np.random.default_rng(seed)
         factors = rng.uniform(1 - fraction, 1 + fraction, size=(self._model.njoints - 1, 2))
         model = pin.Model(self._model)

@@ -64,7 +64,7 @@ def sample_plant(nominal: PinocchioModel, seed: int, spread: PlantSpread | None 
     """
     spread = spread or PlantSpread()
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InvalidInputError(f"seed must be an integer >= 0, got {seed!r}")
+        raise InvalidInputError(f"seed must be an integer >= 0, got {seed!r}; pass a whole number >= 0")
     rng = np.random.default_rng(int(seed))
     bodies = nominal.pinocchio_model.njoints - 1
     mass_factors = 1.0 + rng.uniform(-spread.mass, spread.mass, bodies)

@@ -54,7 +54,7 @@ def _check_material(material: etree._Element, where: str, fail, *, defined: set[
         except ValueError:
             rgba = []
         if len(rgba) != 4 or not all(0.0 <= value <= 1.0 for value in rgba):
-            raise fail(f"{where}: <color rgba={text!r}> must be four numbers in [0, 1]")
+            raise fail(f"{where}: <color rgba={text!r}> must be four numbers in [0, 1]; give them in [0, 1] (255 is 1.0)")
     elif material.find("texture") is None and (top_level or material.get("name") not in defined):
         raise fail(
             f"{where} has no <color rgba=...> or <texture> and names no top-level <material>; "
@@ -75,17 +75,17 @@ def check_link(link: etree._Element, name: str, inertials: list[Inertial], mater
     where = f"link {name!r}"
     elements = link.findall("inertial")
     if len(elements) > 1:
-        raise fail(f"{where} has {len(elements)} <inertial> elements; a link has at most one")
+        raise fail(f"{where} has {len(elements)} <inertial> elements; merge them into one (a link has at most one)")
     if elements:
         inertial = elements[0]
         origin(inertial, f"{where}: <inertial>", fail)
         mass_element = inertial.find("mass")
         if mass_element is None:
-            raise fail(f"{where}: <inertial> has no <mass value=...>")
+            raise fail(f"{where}: <inertial> has no <mass value=...>; add its mass in [kg]")
         mass = number(mass_element, "value", f"{where}: <mass>", fail)
         inertia_element = inertial.find("inertia")
         if inertia_element is None:
-            raise fail(f"{where}: <inertial> has no <inertia ixx=... izz=...>")
+            raise fail(f"{where}: <inertial> has no <inertia ixx=... izz=...>; add its inertia in [kg m^2]")
         moments = tuple(
             number(inertia_element, key, f"{where}: <inertia>", fail)
             for key in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
@@ -96,7 +96,7 @@ def check_link(link: etree._Element, name: str, inertials: list[Inertial], mater
             origin(shape, f"{where}: <{kind}>", fail)
             geometry = shape.find("geometry")
             if geometry is None:
-                raise fail(f"{where}: <{kind}> has no <geometry>")
+                raise fail(f"{where}: <{kind}> has no <geometry>; add one or remove the <{kind}>")
             _check_geometry(geometry, f"{where}: <{kind}>", fail)
             material = shape.find("material")
             if kind == "visual" and material is not None:
@@ -106,16 +106,16 @@ def check_link(link: etree._Element, name: str, inertials: list[Inertial], mater
 def _check_geometry(geometry: etree._Element, where: str, fail) -> None:
     shapes = [child.tag for child in geometry]
     if len(shapes) != 1 or shapes[0] not in _SHAPES:
-        raise fail(f"{where}: <geometry> must hold one of <{'>, <'.join(_SHAPES)}>, got {shapes}")
+        raise fail(f"{where}: <geometry> holds {shapes}; give it exactly one of <{'>, <'.join(_SHAPES)}>")
     for box in geometry.findall("box"):
         sizes = vector(box, "size", f"{where}: <box>", fail)
         if min(sizes) < 0:
-            raise fail(f"{where}: <box size> must be >= 0, got {sizes}")
+            raise fail(f"{where}: <box size> has a negative size {sizes}; give sizes >= 0")
     for element, keys in (("cylinder", ("radius", "length")), ("sphere", ("radius",))):
         for shape in geometry.findall(element):
             for key in keys:
                 if number(shape, key, f"{where}: <{element}>", fail) < 0:
-                    raise fail(f"{where}: <{element} {key}> must be >= 0")
+                    raise fail(f"{where}: <{element} {key}> is negative; give a value >= 0")
     for mesh in geometry.findall("mesh"):
         required(mesh, "filename", f"{where}: <mesh>", fail)
         if mesh.get("scale") is not None:
@@ -133,7 +133,7 @@ def required(element: etree._Element, attribute: str, where: str, fail) -> str:
     """
     value = element.get(attribute)
     if value is None or not value.strip():
-        raise fail(f"{where} has no {attribute!r} attribute")
+        raise fail(f"{where} has no {attribute!r} attribute; add it")
     return value
 
 
@@ -150,12 +150,12 @@ def number(element: etree._Element, attribute: str, where: str, fail, default: f
     text = element.get(attribute)
     if text is None:
         if default is None:
-            raise fail(f"{where} has no {attribute!r} attribute")
+            raise fail(f"{where} has no {attribute!r} attribute; add it")
         return default
     try:
         value = float(text)
     except ValueError:
-        raise fail(f"{where} {attribute}={text!r} is not a number") from None
+        raise fail(f"{where} {attribute}={text!r} is not a number; give a plain number in SI units") from None
     if not math.isfinite(value):
         raise fail(f"{where} {attribute}={text!r} is not finite; give a finite number")
     return value
@@ -173,14 +173,14 @@ def vector(element: etree._Element, attribute: str, where: str, fail, default: s
     """
     text = element.get(attribute, default)
     if text is None:
-        raise fail(f"{where} has no {attribute!r} attribute")
+        raise fail(f"{where} has no {attribute!r} attribute; add it")
     parts = text.split()
     if len(parts) != 3:
-        raise fail(f"{where} {attribute}={text!r} must be three numbers separated by spaces")
+        raise fail(f"{where} {attribute}={text!r} is not three numbers; give three numbers separated by spaces")
     try:
         values = [float(part) for part in parts]
     except ValueError:
-        raise fail(f"{where} {attribute}={text!r} must be three numbers separated by spaces") from None
+        raise fail(f"{where} {attribute}={text!r} is not three numbers; give three numbers separated by spaces") from None
     if not all(math.isfinite(value) for value in values):
         raise fail(f"{where} {attribute}={text!r} has NaN or inf; give finite numbers")
     return values

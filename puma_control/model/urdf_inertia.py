@@ -102,7 +102,9 @@ def check_link_inertials(file: Path, inertials: list[Inertial], *, strict_inerti
                     "or load with strict_inertia=False to accept it with a warning"
                 )
             warnings.warn(
-                f"URDF file {file}: link {inertial.link!r}: {problem}", PhysicalConsistencyWarning, stacklevel=3
+                f"URDF file {file}: link {inertial.link!r}: {problem}; correct its <inertial> if it should be a rigid body",
+                PhysicalConsistencyWarning,
+                stacklevel=3,
             )
 
 
@@ -121,7 +123,8 @@ def check_mass_matrix(model, source: object) -> None:  # model: pinocchio.Model
 
     if model.nv == 0:
         raise URDFError(
-            f"{source} has no moving joint; puma-control needs an arm with at least one revolute or prismatic joint"
+            f"{source} has no moving joint, and puma-control needs an arm with at least one; "
+            "give it a revolute or prismatic joint (or lock fewer joints)"
         )
     if any(model.joints[j].nv != 1 for j in range(1, model.njoints)):
         return  # a floating, planar or spherical joint: PinocchioModel refuses it with the reason
@@ -166,7 +169,8 @@ def check_body_inertias(model, *, allow_nonphysical: bool = False) -> None:  # m
                     "(for example an identified or adaptive estimate)"
                 )
             warnings.warn(
-                f"{where}; its dynamics are not those of a rigid body (accepted: allow_nonphysical=True)",
+                f"{where}, so its dynamics are not those of a rigid body (accepted with allow_nonphysical=True); "
+                "pass physically valid parameters for a rigid-body model",
                 PhysicalConsistencyWarning,
                 stacklevel=3,
             )

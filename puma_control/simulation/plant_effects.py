@@ -110,11 +110,13 @@ class PlantEffects:
             signs = {"viscous": 1.0, "coulomb_positive": 1.0, "coulomb_negative": -1.0}
             for name, sign in signs.items():
                 if (sign * as_vector(getattr(self.friction, name), nv, f"friction.{name}") < 0).any():
-                    raise InvalidInputError(f"friction.{name} must be {'>=' if sign > 0 else '<='} 0 at every joint")
+                    bound = ">=" if sign > 0 else "<="
+                    raise InvalidInputError(f"friction.{name} must be {bound} 0 at every joint; pass values {bound} 0")
             as_positive_scalar(self.friction.smoothing, "friction.smoothing")
         if self.torque_limit is not None and (as_vector(self.torque_limit, nv, "torque_limit") < 0).any():
             raise InvalidInputError(
-                f"torque_limit must be >= 0 at every joint (a symmetric bound |tau| <= limit), got {self.torque_limit}"
+                f"torque_limit must be >= 0 at every joint (a symmetric bound |tau| <= limit), got {self.torque_limit}; "
+                "pass magnitudes >= 0"
             )
         if self.noise is not None:
             for name, size in (("q_std", nv), ("v_std", nv), ("force_std", 1)):
@@ -122,17 +124,19 @@ class PlantEffects:
                 try:
                     std = np.broadcast_to(np.asarray(raw, dtype=np.float64), (size,))
                 except (TypeError, ValueError):
-                    raise InvalidInputError(f"noise.{name} must be a number or {size} numbers, got {raw!r}") from None
+                    raise InvalidInputError(
+                        f"noise.{name} is {raw!r}, not a number or {size} numbers; pass a number or {size} numbers"
+                    ) from None
                 if not np.isfinite(std).all() or (std < 0).any():
                     raise InvalidInputError(
-                        f"noise.{name} is a standard deviation: it must be finite and >= 0, got {raw}"
+                        f"noise.{name} is a standard deviation: it must be finite and >= 0, got {raw}; pass a value >= 0"
                     )
             seed = self.noise.seed
             if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-                raise InvalidInputError(f"noise.seed must be an integer >= 0, got {seed!r}")
+                raise InvalidInputError(f"noise.seed must be an integer >= 0, got {seed!r}; pass a whole number >= 0")
         if int(self.control_delay) != self.control_delay or self.control_delay < 0:
             raise InvalidInputError(
-                f"control_delay must be a whole number of control periods >= 0, got {self.control_delay}"
+                f"control_delay must be a whole number of control periods >= 0, got {self.control_delay}; pass 0, 1, 2, ..."
             )
         return self
 

@@ -28,6 +28,8 @@ MAX_RESULT_BYTES = 256 * 2**20
 RESULT_FORMAT = "puma-control-result-1"
 """The ``format`` entry of a result file's header."""
 
+_REWRITE = "pass a file written by SimulationResult.save, or run the simulation again (this file is damaged or not a result)"
+
 ROW_ARRAYS = {
     "t": None,
     "q": "nq",
@@ -62,10 +64,11 @@ def read_result_file(
     file = Path(path)
 
     def fail(problem: str) -> ResultFileError:
-        return ResultFileError(f"cannot load result {file}: {problem}")
+        remedy = "" if "; " in problem else f"; {_REWRITE}"
+        return ResultFileError(f"cannot load result {file}: {problem}{remedy}")
 
     if not file.is_file():
-        raise fail("no such file (check the path)")
+        raise fail("no such file; check the path")
     try:
         archive = zipfile.ZipFile(file)
     except (zipfile.BadZipFile, OSError, ValueError) as exc:

@@ -45,7 +45,8 @@ def check_run_arguments(
     """
     if plant.nv == 0:
         raise InvalidInputError(
-            f"the plant {getattr(plant, 'name', '')!r} has no moving joint: there is nothing to simulate"
+            f"the plant {getattr(plant, 'name', '')!r} has no moving joint, so there is nothing to simulate; "
+            "pass a model with at least one revolute or prismatic joint that is not locked"
         )
     duration = as_positive_scalar(duration, "duration")
     t0 = as_finite_scalar(t0, "t0")

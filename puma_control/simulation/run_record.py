@@ -110,8 +110,9 @@ def failed_error(simulator: Simulator, exc: Exception, t: float, recorder: Recor
         recorder: The run's recorder.
     """
     return SimulationFailedError(
-        f"the run stopped at t = {t:.6g} s: {type(exc).__name__}: {exc} (the error's result holds the "
-        f"{recorder.rows} rows recorded before)",
+        f"the run stopped at t = {t:.6g} s: {type(exc).__name__}: {exc}; the error's result holds the "
+        f"{recorder.rows} rows recorded before and its __cause__ the original exception; fix what raised it "
+        "(the controller, an environment element or the plant)",
         time=t,
         result=partial_result(simulator, recorder, "failed", t),
     )
@@ -126,4 +127,8 @@ def diverged_error(simulator: Simulator, message: str, t: float, recorder: Recor
         t: Simulated time of the divergence, in [s].
         recorder: The run's recorder.
     """
+    if "; " not in message:  # the package's convention: the message ends with what to do
+        message += (
+            "; check the controller's gains and its inputs at that time (the error's result holds the rows before)"
+        )
     return SimulationDivergedError(message, time=t, result=partial_result(simulator, recorder, "diverged", t))

@@ -74,10 +74,11 @@ class Simulator:
     ) -> None:
         if not (callable(getattr(controller, "update", None)) and callable(getattr(controller, "reset", None))):
             raise InvalidInputError(
-                f"{type(controller).__name__} is not a controller: it needs reset(t0, m) and update(t, m)"
+                f"{type(controller).__name__} is not a controller: it has no reset(t0, m) and update(t, m); "
+                "pass a controller of puma_control.controllers (or one with those methods)"
             )
         if integrator not in INTEGRATORS:
-            raise InvalidInputError(f"integrator must be one of {sorted(INTEGRATORS)}, got {integrator!r}")
+            raise InvalidInputError(f"integrator is {integrator!r}; use one of {sorted(INTEGRATORS)}")
         self.plant = plant
         self._plant = without_input_checks(plant)  # the loop feeds it only arrays it made and checked
         self.controller = controller
@@ -85,7 +86,9 @@ class Simulator:
         period = self.dt if control_period is None else as_positive_scalar(control_period, "control_period")
         ratio = period / self.dt
         if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
-            raise InvalidInputError(f"control_period ({period} s) must be a whole multiple of dt ({self.dt} s)")
+            raise InvalidInputError(
+                f"control_period ({period} s) must be a whole multiple of dt ({self.dt} s); pass a multiple of dt"
+            )
         self.control_steps = int(round(ratio))
         self.integrator = integrator
         self.environment = environment if isinstance(environment, Environment) else Environment(environment or ())

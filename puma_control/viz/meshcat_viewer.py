@@ -74,7 +74,8 @@ class MeshcatViewer:
         urdf = model.metadata.get("urdf")
         if not urdf:
             raise UnsupportedOperationError(
-                "the 3-D view needs a model loaded from a URDF file (PinocchioModel.from_urdf or load_puma)"
+                "the 3-D view needs a model loaded from a URDF file, and this one has none; "
+                "load it with PinocchioModel.from_urdf or load_puma"
             )
         full, visual = visual_models(urdf, model.metadata.get("locked_joints") or {}, package_dirs)
         if full.nq != model.nq:

@@ -43,7 +43,10 @@ def result_model(result: SimulationResult) -> PinocchioModel:
     """
     plant = result.metadata.get("plant", {})
     if not plant.get("urdf"):
-        raise UnsupportedOperationError("the result's metadata names no URDF file, so its robot cannot be drawn")
+        raise UnsupportedOperationError(
+            "the result's metadata names no URDF file, so its robot cannot be drawn; "
+            "draw it with MeshcatViewer(plant_model).show_result(result) and the plant's model"
+        )
     return PinocchioModel.from_urdf(
         plant["urdf"], locked_joints=plant.get("locked_joints"), ee_frame=plant.get("ee_frame"), validate=False
     )
