@@ -5,6 +5,9 @@ positive feedback and these tests fail (checked in the test below)."""
 
 from __future__ import annotations
 
+import contextlib
+from unittest import mock
+
 import numpy as np
 import pytest
 
@@ -14,6 +17,7 @@ from puma_control.report.studies.force_control import PARALLEL_GAINS, PUSH_DIREC
 from puma_control.report.studies.hybrid_force import FORCE_SELECTION, GAINS, POSITION_SELECTION, ROTATION
 from puma_control.robots import load_puma
 from puma_control.simulation import Simulator
+from puma_control.simulation import simulator as simulator_module
 
 DT = 1e-3  # [s]
 FORCE_N = 25.0  # desired contact force, into the wall
@@ -53,15 +57,18 @@ def final_contact_force(make, duration: float, *, flip_sensor: bool = False) -> 
     """Mean force the tool applies to the wall along the push over the last 0.2 s, in [N]."""
     setup = force_study_setup()
     simulator = Simulator(load_puma("planar"), make(), dt=DT, environment=[setup.wall()])
+    sensor = contextlib.nullcontext()
     if flip_sensor:
-        measure = simulator._measure
+        measure = simulator_module.sensed_measurement
 
-        def flipped(t, q, v, contact_force, rng):
-            return measure(t, q, v, -contact_force, rng)
+        def flipped(t, q, v, contact_force, noise, rng):
+            return measure(t, q, v, -contact_force, noise, rng)
 
-        simulator._measure = flipped  # the planted bug: the sensor reads f_ext instead of -f_ext
+        # the planted bug: the sensor reads f_ext instead of -f_ext
+        sensor = mock.patch.object(simulator_module, "sensed_measurement", flipped)
     try:
-        result = simulator.run(duration, q0=setup.q0)
+        with sensor:
+            result = simulator.run(duration, q0=setup.q0)
     except Exception as error:  # a diverging loop is also a failure of the force loop
         result = getattr(error, "result", None)
         if result is None:

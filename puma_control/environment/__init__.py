@@ -21,11 +21,11 @@ Example:
 """
 
 from puma_control.environment.base import EndEffectorState, Environment, EnvironmentElement
+from puma_control.environment.fixed_wall import PenaltyWall
 from puma_control.environment.penalty import (
     DEFAULT_CONTACT_STIFFNESS,
     ContactState,
     PenaltyContact,
-    PenaltyWall,
     critical_damping,
     penalty_force,
 )
