@@ -112,6 +112,42 @@ class SimulationDivergedError(SimulationFailedError):
     :class:`SimulationFailedError` for ``time`` and ``result``)."""
 
 
+class SimulationInterruptedError(KeyboardInterrupt):
+    """A simulation was interrupted (Ctrl-C, SIGINT): raised by ``Simulator.run`` in place of
+    the ``KeyboardInterrupt``, which is its ``__cause__``, with the rows finished before.
+
+    It is the one error of the package that is not a :class:`PumaControlError`: it derives
+    from ``KeyboardInterrupt`` so that an interrupt still stops the program through every
+    ``except Exception`` (a sweep's or a study's handler of failed runs) while carrying what
+    was computed. Its message follows the package's convention (what happened; what to do).
+
+    Args:
+        message: When the run stopped and what to do.
+        time: Simulation time of the step that was interrupted, in [s].
+        result: The rows recorded before the interrupted step.
+
+    Attributes:
+        time: Simulation time at which the run stopped, in [s].
+        result: The result up to (and excluding) the interrupted step, ``metadata["status"]``
+            ``"interrupted"``.
+    """
+
+    def __init__(self, message: str, *, time: float, result: Any = None) -> None:
+        super().__init__(message)
+        self.time = time
+        self.result = result
+
+    @property
+    def problem(self) -> str:
+        """What happened: the message before its last ``"; "``."""
+        return split_message(str(self))[0]
+
+    @property
+    def remedy(self) -> str:
+        """What to do: the message's last clause."""
+        return split_message(str(self))[1]
+
+
 class PumaControlWarning(UserWarning):
     """Base class of every warning issued by puma-control."""
 

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import pytest
 
-from puma_control.errors import PumaControlError, split_message
+from puma_control.errors import PumaControlError, SimulationInterruptedError, split_message
 
 CATEGORIES = ("urdf", "model", "controllers", "simulator", "results", "cli", "viewer")
 """The categories, in the order of the table; each has a module ``test_hardening_<name>.py``."""
@@ -156,7 +156,9 @@ def check_case(case: Case, tmp_path: Path) -> None:
         assert lines[-1].startswith("puma-control"), error.stderr
         check_message(case, lines[-1].split(": error: ", 1)[-1])
     else:
-        assert isinstance(error, PumaControlError), f"{type(error).__name__} is not a package error"
+        assert isinstance(error, PumaControlError | SimulationInterruptedError), (
+            f"{type(error).__name__} is not a package error"
+        )
         check_message(case, str(error))
         assert (error.problem, error.remedy) == split_message(str(error))
     if case.check is not None:
@@ -203,6 +205,15 @@ def render_catalogue() -> str:
         "and 100 000 XML elements (`puma_control.model.urdf_checks`); a saved result expands to at most 256 MiB",
         "(`SimulationResult.load(path, max_bytes=...)`); a simulation records at most 10 million",
         "rows (`puma_control.simulation.run_checks`).",
+        "",
+        "Ctrl-C (`KeyboardInterrupt`) inside `Simulator.run` raises `SimulationInterruptedError`, whose",
+        "`result` holds every row finished before (status `interrupted`) and whose `__cause__` is the",
+        "interrupt. It is a `KeyboardInterrupt`, not an `Exception` (the one package error that is not a",
+        "`PumaControlError`), so an interrupt still stops a program through every `except Exception`",
+        "(`tests/test_simulation_interrupt.py`, with a real SIGINT to a simulating process).",
+        "`with_parameters` refuses a negative mass or an inertia that is not positive semi-definite;",
+        "`allow_nonphysical=True` accepts it with a `PhysicalConsistencyWarning` (identified or adaptive",
+        "estimates can be such; `SlidingAdaptive.estimated_model` passes it).",
         "",
         "Inertias that break the triangle inequality, and rotational inertia on a massless link,",
         "are errors by default; `PinocchioModel.from_urdf(..., strict_inertia=False)` turns them",

@@ -13,7 +13,12 @@ from test_hardening_catalogue import Case, case_ids, check_case
 from puma_control import load_puma
 from puma_control.controllers import ComputedTorque
 from puma_control.environment import AppliedWrench
-from puma_control.errors import InvalidInputError, SimulationDivergedError, SimulationFailedError
+from puma_control.errors import (
+    InvalidInputError,
+    SimulationDivergedError,
+    SimulationFailedError,
+    SimulationInterruptedError,
+)
 from puma_control.simulation.plant_effects import JointFriction, MeasurementNoise, PlantEffects
 from puma_control.simulation.simulator import Simulator
 from puma_control.trajectories import Constant
@@ -76,6 +81,15 @@ class Failing:
         return np.zeros(3)
 
 
+class Interrupting(Failing):
+    """A controller that holds zero torque, then raises ``KeyboardInterrupt`` (Ctrl-C) from ``at`` on."""
+
+    def update(self, t, measurement):
+        if t >= self.at - 1e-12:
+            raise KeyboardInterrupt
+        return np.zeros(3)
+
+
 class NoJoints:
     """A robot model with no moving joint."""
 
@@ -92,7 +106,7 @@ def partial(rows: int, status: str):
         assert error.result is not None and len(error.result) == rows, len(error.result)
         assert error.result.metadata["status"] == status
         np.testing.assert_allclose(error.result.t, np.arange(rows) * DT, atol=1e-12)
-        if status == "failed":
+        if status in ("failed", "interrupted"):
             assert error.__cause__ is not None
 
     return check
@@ -357,6 +371,14 @@ CASES = [
         "ZeroDivisionError: gain schedule divided by zero",
         partial(10, "failed"),
         remedy="fix what raised it",
+    ),
+    Case(
+        "Ctrl-C (KeyboardInterrupt) in the controller mid-run",
+        run(sim={"controller": Interrupting(0.02)}),
+        SimulationInterruptedError,
+        "the run was interrupted (Ctrl-C) at t = 0.02 s",
+        partial(20, "interrupted"),
+        remedy="save them with error.result.save(path), or run again to finish",
     ),
     Case(
         "controller raising in reset",

@@ -28,7 +28,9 @@ MAX_RESULT_BYTES = 256 * 2**20
 RESULT_FORMAT = "puma-control-result-1"
 """The ``format`` entry of a result file's header."""
 
-_REWRITE = "pass a file written by SimulationResult.save, or run the simulation again (this file is damaged or not a result)"
+_REWRITE = (
+    "pass a file written by SimulationResult.save, or run the simulation again (this file is damaged or not a result)"
+)
 
 ROW_ARRAYS = {
     "t": None,

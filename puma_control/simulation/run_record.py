@@ -12,7 +12,7 @@ import numpy as np
 
 from puma_control.controllers.base import Measurement
 from puma_control.environment.penalty import SurfaceProperties
-from puma_control.errors import SimulationDivergedError, SimulationFailedError
+from puma_control.errors import SimulationDivergedError, SimulationFailedError, SimulationInterruptedError
 from puma_control.model.protocol import without_input_checks
 from puma_control.simulation.plant_effects import MeasurementNoise
 from puma_control.simulation.recorder import Recorder
@@ -56,7 +56,8 @@ def run_metadata(simulator: Simulator, status: str, wall_time: float, failed_at:
 
     Args:
         simulator: The simulator that made the run.
-        status: ``"completed"``, ``"diverged"``, ``"failed"`` or ``"left joint limits"``.
+        status: ``"completed"``, ``"diverged"``, ``"failed"``, ``"left joint limits"`` or
+            ``"interrupted"``.
         wall_time: Wall-clock time of the run, in [s] (NaN for a run that stopped early).
         failed_at: Simulated time of the failure, in [s] (``None`` for a completed run).
     """
@@ -115,6 +116,22 @@ def failed_error(simulator: Simulator, exc: Exception, t: float, recorder: Recor
         "(the controller, an environment element or the plant)",
         time=t,
         result=partial_result(simulator, recorder, "failed", t),
+    )
+
+
+def interrupted_error(simulator: Simulator, t: float, recorder: Recorder) -> SimulationInterruptedError:
+    """The error for a run interrupted by Ctrl-C (``KeyboardInterrupt``), with the rows so far.
+
+    Args:
+        simulator: The simulator that made the run.
+        t: Simulated time of the step that was interrupted, in [s].
+        recorder: The run's recorder.
+    """
+    return SimulationInterruptedError(
+        f"the run was interrupted (Ctrl-C) at t = {t:.6g} s; the error's result holds the {recorder.rows} rows "
+        "finished before, marked 'interrupted'; save them with error.result.save(path), or run again to finish",
+        time=t,
+        result=partial_result(simulator, recorder, "interrupted", t),
     )
 
 

@@ -32,6 +32,7 @@ from puma_control.simulation.run_checks import check_run_arguments
 from puma_control.simulation.run_record import (
     diverged_error,
     failed_error,
+    interrupted_error,
     partial_result,
     run_metadata,
     sensed_measurement,
@@ -181,6 +182,9 @@ class Simulator:
             SimulationFailedError: The controller, the environment or the plant raised inside
                 the loop; the original exception is its ``__cause__`` and its ``result`` holds
                 every row recorded before.
+            SimulationInterruptedError: Ctrl-C (``KeyboardInterrupt``, its ``__cause__``)
+                during the run; a ``KeyboardInterrupt`` itself, whose ``result`` holds every
+                row finished before, with status ``"interrupted"``.
         """
         plant, n = self.plant, self.plant.nv
         duration, q0, v0, t0, steps = check_run_arguments(plant, self.dt, duration, q0, v0, t0)
@@ -288,5 +292,7 @@ class Simulator:
             raise
         except Exception as exc:  # the controller, the environment or the plant raised
             raise failed_error(self, exc, t, recorder) from exc
+        except KeyboardInterrupt as exc:  # Ctrl-C: stop, keeping the rows finished before
+            raise interrupted_error(self, t, recorder) from exc
         wall_time = time.perf_counter() - started
         return recorder.result(run_metadata(self, "completed", wall_time), None if environment else self._plant)
