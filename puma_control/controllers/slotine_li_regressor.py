@@ -1,6 +1,8 @@
 """The Slotine–Li regressor ``Y_SL`` with ``Y_SL(q, v, v_r, a_r) pi = H(q) a_r + C(q, v) v_r + g(q)``
-(``pi``: the model's inertial parameters), the regressor of
-:class:`~puma_control.controllers.sliding_adaptive.SlidingAdaptive`.
+(``pi``: the model's 10 inertial parameters per body, in [kg], [kg m] and [kg m^2]), the
+regressor of :class:`~puma_control.controllers.sliding_adaptive.SlidingAdaptive`: ``q`` in
+[rad], ``v`` and ``v_r`` in [rad/s], ``a_r`` in [rad/s^2]; ``Y_SL`` has shape
+(nv, 10 nbodies), each column in [N m] per unit of its parameter.
 
 One call of Pinocchio's ``computeJointTorqueRegressor`` gives
 ``Y(q, w, a) pi = H a + C(q, w) w + g``, not ``C(q, v) v_r``. Because ``C(q, v) w`` of the

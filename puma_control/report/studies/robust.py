@@ -18,9 +18,10 @@ The studies: ``robust-bound`` (:mod:`.robust_bound`), ``robust-constant-250`` /
 
 What the physics says, and where it departs from the report:
 
-- Inside the layer ``K = λ φ``, so ``K sat(s/φ) = λ s``: ``ds/dt = -λ s + Δ`` whatever F is. A
-  constant and a state-varying F give the same s (to round-off) as long as both stay inside;
-  the state-varying F only draws a thinner layer, a sharper guarantee ``|e| <= φ/λ``.
+- Inside the layer s is the same low-pass of the uncertainty whatever F is (the law and its
+  guarantee ``|e| <= φ/λ``: :class:`~puma_control.controllers.sliding_robust.SlidingRobust`,
+  docs/controllers.md). A constant and a state-varying F give the same s (to round-off) as
+  long as both stay inside; the state-varying F only draws a thinner layer, a sharper bound.
 - The constant F is the worst case over all configurations and all vertices of the force
   box. Along the trajectory the force (+d, +d, +d) in the end-effector frame causes only part
   of F (``peak_disturbance_over_bound_*``); at the configuration and force direction that
