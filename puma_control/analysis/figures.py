@@ -36,6 +36,28 @@ def stacked_axes(count: int, height: float = 2.2, width: float = 8.0, sharex: bo
     return figure, axes
 
 
+def finish_panels(figure: Figure, axes: Sequence[Any], ylabels: Sequence[str], title: str) -> Figure:
+    """Label stacked time panels: each panel's y label and grid, the legend on the first, the
+    time axis [s] on the last, and the title.
+
+    Args:
+        figure: The figure of :func:`stacked_axes`.
+        axes: Its panels, top to bottom.
+        ylabels: One y-axis label per panel, with its unit.
+        title: Figure title.
+
+    Returns:
+        ``figure``.
+    """
+    for axis, label in zip(axes, ylabels, strict=True):
+        axis.set_ylabel(label)
+        axis.grid(alpha=0.3)
+    axes[0].legend(loc="best")
+    axes[-1].set_xlabel("time [s]")
+    figure.suptitle(title)
+    return figure
+
+
 def joint_tracking_figure(result: SimulationResult, title: str, *, desired_key: str = "q_desired") -> Figure:
     """Measured and desired joint positions, one panel per joint, in [deg].
 
@@ -49,12 +71,7 @@ def joint_tracking_figure(result: SimulationResult, title: str, *, desired_key: 
     for j, axis in enumerate(axes):
         axis.plot(result.t, np.degrees(result.q[:, j]), color="tab:red", label="measured")
         axis.plot(result.t, np.degrees(q_desired[:, j]), label="desired", **DESIRED_STYLE)
-        axis.set_ylabel(f"q{j + 1} [deg]")
-        axis.grid(alpha=0.3)
-    axes[0].legend(loc="best")
-    axes[-1].set_xlabel("time [s]")
-    figure.suptitle(title)
-    return figure
+    return finish_panels(figure, axes, [f"q{j + 1} [deg]" for j in range(len(axes))], title)
 
 
 def joint_error_figure(results: Mapping[str, SimulationResult], title: str, *, error_key: str = "q_error") -> Figure:
@@ -70,13 +87,7 @@ def joint_error_figure(results: Mapping[str, SimulationResult], title: str, *, e
     for label, result in results.items():
         for j, axis in enumerate(axes):
             axis.plot(result.t, 1e3 * result.telemetry[error_key][:, j], label=label)
-    for j, axis in enumerate(axes):
-        axis.set_ylabel(f"e{j + 1} [mrad]")
-        axis.grid(alpha=0.3)
-    axes[0].legend(loc="best")
-    axes[-1].set_xlabel("time [s]")
-    figure.suptitle(title)
-    return figure
+    return finish_panels(figure, axes, [f"e{j + 1} [mrad]" for j in range(len(axes))], title)
 
 
 def cartesian_path_figure(desired: np.ndarray, actual: Mapping[str, np.ndarray], title: str) -> Figure:

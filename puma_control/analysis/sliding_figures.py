@@ -12,7 +12,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from puma_control.analysis.figures import DESIRED_STYLE, stacked_axes
+from puma_control.analysis.figures import DESIRED_STYLE, finish_panels, stacked_axes
 
 PARAMETER_NAMES = ("m", "m cx", "m cy", "m cz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
 """Pinocchio's order of the 10 inertial parameters of a body."""
@@ -53,12 +53,7 @@ def sliding_surface_figure(
             axis.plot(t, s[:, j], color="tab:red", label="s")
             axis.plot(t, phi[:, j], label="±φ", **LAYER_STYLE)
             axis.plot(t, -phi[:, j], **LAYER_STYLE)
-        axis.set_ylabel(f"s{j + 1} [rad/s]")
-        axis.grid(alpha=0.3)
-    axes[0].legend(loc="best")
-    axes[-1].set_xlabel("time [s]")
-    figure.suptitle(title)
-    return figure
+    return finish_panels(figure, axes, [f"s{j + 1} [rad/s]" for j in joints], title)
 
 
 def parameter_estimate_figure(
@@ -163,9 +158,4 @@ def joint_comparison_figure(t: np.ndarray, q_desired: np.ndarray, runs: Mapping[
         for label, q in runs.items():
             axis.plot(t, np.degrees(q[:, j]), label=label)
         axis.plot(t, np.degrees(q_desired[:, j]), label="desired", **DESIRED_STYLE)
-        axis.set_ylabel(f"q{j + 1} [deg]")
-        axis.grid(alpha=0.3)
-    axes[0].legend(loc="best")
-    axes[-1].set_xlabel("time [s]")
-    figure.suptitle(title)
-    return figure
+    return finish_panels(figure, axes, [f"q{j + 1} [deg]" for j in range(len(axes))], title)

@@ -69,8 +69,10 @@ def _joint_move(model: PinocchioModel, quick: bool) -> tuple[Quintic, float]:
     return Quintic(theta0, theta0 + MOVE, MOVE_DURATION), (1.0 if quick else MOVE_DURATION + 1.0)
 
 
-def _rms(result) -> float:
-    return float(np.sqrt(np.mean(result.telemetry["q_error"] ** 2)))
+def _tracking(plant: PinocchioModel, controller, model: PinocchioModel, duration: float) -> dict[str, float]:
+    """The joint tracking RMS [rad] of ``controller`` on ``plant`` from the arm's start."""
+    result = Simulator(plant, controller, dt=DT).run(duration, q0=_start(model))
+    return {"tracking_rms_rad": float(np.sqrt(np.mean(result.telemetry["q_error"] ** 2)))}
 
 
 def computed_torque(model: PinocchioModel, quick: bool = False) -> dict[str, float]:
@@ -83,8 +85,7 @@ def computed_torque(model: PinocchioModel, quick: bool = False) -> dict[str, flo
     reference, duration = _joint_move(model, quick)
     k = gains.computed_torque_gains(BANDWIDTH, 1.0, model.nv)
     controller = ComputedTorque(model, reference, k.stiffness, k.damping)
-    result = Simulator(model.perturbed(PERTURBATION, seed=1), controller, dt=DT).run(duration, q0=_start(model))
-    return {"tracking_rms_rad": _rms(result)}
+    return _tracking(model.perturbed(PERTURBATION, seed=1), controller, model, duration)
 
 
 def adaptive(model: PinocchioModel, quick: bool = False) -> dict[str, float]:
@@ -97,8 +98,7 @@ def adaptive(model: PinocchioModel, quick: bool = False) -> dict[str, float]:
     reference, duration = _joint_move(model, quick)
     chosen = gains.sliding_adaptive_gains(model, reference, DT)
     plant = model.with_payload(PAYLOAD_FRACTION * float(model.body_masses.sum()))
-    result = Simulator(plant, SlidingAdaptive(model, reference, **chosen), dt=DT).run(duration, q0=_start(model))
-    return {"tracking_rms_rad": _rms(result)}
+    return _tracking(plant, SlidingAdaptive(model, reference, **chosen), model, duration)
 
 
 def robust(model: PinocchioModel, quick: bool = False) -> dict[str, float]:
@@ -110,8 +110,7 @@ def robust(model: PinocchioModel, quick: bool = False) -> dict[str, float]:
     """
     reference, duration = _joint_move(model, quick)
     controller = SlidingRobust(model, reference, 20.0, lam=BANDWIDTH, eta=1.0)
-    result = Simulator(model.perturbed(PERTURBATION, seed=1), controller, dt=DT).run(duration, q0=_start(model))
-    return {"tracking_rms_rad": _rms(result)}
+    return _tracking(model.perturbed(PERTURBATION, seed=1), controller, model, duration)
 
 
 def _impedance(model: PinocchioModel, reference) -> tuple[WithPosture, np.ndarray]:

@@ -25,7 +25,7 @@ from numpy.typing import ArrayLike
 
 from puma_control.errors import InvalidInputError
 from puma_control.trajectories._common import TrajectoryBase, as_duration, as_signal_vector, as_time, as_time_array
-from puma_control.trajectories.trajectory import TrajectoryPoint
+from puma_control.trajectories.trajectory import TrajectoryPoint, held_outside
 from puma_control.validation import as_finite_scalar, as_positive_scalar
 
 
@@ -119,12 +119,8 @@ class FourierSeries(TrajectoryBase):
             t: Times, in [s].
         """
         times = as_time_array(t)
-        position, velocity, acceleration = self._law(times - self._t_start)
-        before, after = times < self._t_start, times > self._t_end
-        for field, row in ((position, 0), (velocity, 1), (acceleration, 2)):
-            field[before] = self._hold_start[row]
-            field[after] = self._hold_end[row]
-        return TrajectoryPoint(position, velocity, acceleration)
+        law = TrajectoryPoint(*self._law(times - self._t_start))
+        return held_outside(times, law, self._t_start, self._t_end, self._hold_start, self._hold_end)
 
     def __repr__(self) -> str:
         return (

@@ -16,7 +16,7 @@ from puma_control.trajectories._common import (
     as_time,
     as_time_array,
 )
-from puma_control.trajectories.trajectory import TrajectoryPoint
+from puma_control.trajectories.trajectory import TrajectoryPoint, held_outside
 from puma_control.validation import as_finite_scalar
 
 
@@ -129,12 +129,8 @@ class Sinusoid(TrajectoryBase):
         position = self._offset + self._amplitude * sine
         velocity = self._amplitude_omega * np.cos(angle)
         acceleration = self._amplitude_omega2 * sine
-        before = times < self._t_start
-        after = times > self._t_end
-        for field, row in ((position, 0), (velocity, 1), (acceleration, 2)):
-            field[before] = self._hold_start[row]
-            field[after] = self._hold_end[row]
-        return TrajectoryPoint(position, velocity, acceleration)
+        law = TrajectoryPoint(position, velocity, acceleration)
+        return held_outside(times, law, self._t_start, self._t_end, self._hold_start, self._hold_end)
 
     def __repr__(self) -> str:
         return (

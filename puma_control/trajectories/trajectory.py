@@ -88,3 +88,30 @@ class Trajectory(Protocol):
             Position, velocity and acceleration, each of shape ``(len(t), n)``.
         """
         ...
+
+
+def held_outside(
+    times: np.ndarray,
+    law: TrajectoryPoint,
+    t_start: float,
+    t_end: float,
+    hold_start: np.ndarray,
+    hold_end: np.ndarray,
+) -> TrajectoryPoint:
+    """Samples of a law on ``[t_start, t_end]`` with the holds of the module docstring outside
+    it: rows before ``t_start`` become ``hold_start``, rows after ``t_end`` ``hold_end``
+    (in place).
+
+    Args:
+        times: Sample times, in [s], shape (N,).
+        law: The law's position, velocity and acceleration at ``times``, each (N, n).
+        t_start: Start of the law, in [s].
+        t_end: End of the law, in [s].
+        hold_start: Position, velocity and acceleration held before ``t_start``, (3, n).
+        hold_end: Those held after ``t_end``, (3, n).
+    """
+    before, after = times < t_start, times > t_end
+    for row, field in enumerate(law):
+        field[before] = hold_start[row]
+        field[after] = hold_end[row]
+    return law
