@@ -24,6 +24,7 @@ CONTROLLERS: tuple[tuple[str, str, tuple[str, ...]], ...] = (
     ("sliding_adaptive", "SlidingAdaptive", ("SlidingAdaptive",)),
     ("slotine_li_regressor", "Slotine-Li regressor", ()),
     ("sliding_robust", "SlidingRobust", ("SlidingRobust",)),
+    ("task_space_base", "Task-space conventions", ()),
     ("impedance", "TaskSpaceImpedance", ("TaskSpaceImpedance",)),
     ("pose_impedance", "PoseImpedance", ("PoseImpedance",)),
     ("parallel_force", "ParallelForceMotion", ("ParallelForceMotion",)),

@@ -12,9 +12,9 @@ The report's wall: ``S_p = diag(1, 1, 0)``, ``S_f = diag(0, 0, 1)``,
 ``R = [[0, 0, -1], [-1, 0, 0], [0, 1, 0]]``, so ``Omega_p = diag(0, 1, 1)`` and
 ``Omega_f = diag(1, 0, 0)``: force along world x (the wall's normal), motion along y and z.
 
-Forces and signs: ``f`` is the measured contact force, the force the tool applies to the
-environment (world axes, [N]); ``f_d`` is given the same way (a positive normal force pushes
-into the wall). The plant's task-space dynamics are ``Hp p'' + Cp p' + Gp = F - f``.
+Forces and signs (those of :mod:`~puma_control.controllers.task_space_base`): ``f`` is the
+measured contact force and ``f_d`` the desired one, each the force the tool applies to the
+environment (world axes, [N]), so the plant is ``Hp p'' + Cp p' + Gp = F - f``.
 
 Control law (task ``p``: a frame origin, world axes, [m]):
 

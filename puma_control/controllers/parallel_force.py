@@ -1,9 +1,9 @@
 """Parallel motion/force control: a motion loop whose reference is shifted by a force filter
 (Siciliano et al. 2009, sec. 9.5.3; the source report's "Parallel Motion/Force Control").
 
-Forces and signs: ``f`` is the measured contact force, the force the tool applies to the
-environment (world axes, [N]); ``f_d`` is given the same way (a positive normal force pushes
-into the wall). The plant's task-space dynamics are ``Hp p'' + Cp p' + Gp = F - f``.
+Forces and signs (those of :mod:`~puma_control.controllers.task_space_base`): ``f`` is the
+measured contact force and ``f_d`` the desired one, each the force the tool applies to the
+environment (world axes, [N]), so the plant is ``Hp p'' + Cp p' + Gp = F - f``.
 
 Control law (task ``p``: a frame origin, world axes, [m]; everything 3 x 3 and world axes):
 
