@@ -17,8 +17,9 @@ weaker than computed torque's ``H (Kd de + Kp e)``: what P = 1000 gains over com
 comes from the adaptation.
 
 The regressor of the planar model is exactly the true plant's (same kinematics), so the
-theory holds: ``V = ½ sᵀ H s + ½ ãᵀ P⁻¹ ã`` must not rise along the run (reported as
-``lyapunov_*``). The estimates move only as far as tracking needs: they do not converge to
+theory holds: the Lyapunov function V of
+:class:`~puma_control.controllers.sliding_adaptive.SlidingAdaptive` must not rise along the
+run (reported as ``lyapunov_*``). The estimates move only as far as tracking needs: they do not converge to
 the true parameters on this trajectory (``base_parameter_error_*``), as the report warns.
 The sampled ``s``–``ã`` loop's stability limit is discussed in
 :class:`~puma_control.controllers.sliding_adaptive.SlidingAdaptive`. The claims of this

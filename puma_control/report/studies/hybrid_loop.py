@@ -3,8 +3,9 @@
 
 The flange's apparent mass ``m_x = 1 / (Hp^-1)_xx`` pushes, through the contact
 spring-damper ``(k, c)``, a wall body of mass ``m_w`` on its ground spring-damper
-``(k_g, b_g)``; the controller applies ``f_d + K_f (f_d - f) - K_df x'`` held over each control
-period ``T``, and the wall's reaction ``-f`` acts continuously.
+``(k_g, b_g)``; the controller applies the normal component of its force command
+(:class:`~puma_control.controllers.hybrid_force.HybridForceMotion`, docs/controllers.md) held
+over each control period ``T``, and the wall's reaction ``-f`` acts continuously.
 """
 
 from __future__ import annotations
