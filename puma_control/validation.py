@@ -57,7 +57,9 @@ def as_vector(value: object, size: int, name: str) -> np.ndarray:
         try:
             array = _real_array(value, name)
         except (TypeError, ValueError) as exc:
-            raise InvalidInputError(f"{name} must be a numeric array of shape ({size},): {_with_remedy(exc, f'pass {size} numbers')}") from None
+            raise InvalidInputError(
+                f"{name} must be a numeric array of shape ({size},): {_with_remedy(exc, f'pass {size} numbers')}"
+            ) from None
     if array.shape != (size,):
         raise InvalidInputError(
             f"{name} must have shape ({size},), got shape {array.shape}; pass one value per degree of freedom"

@@ -39,7 +39,7 @@ modules, about 1.5 s."""
 
 REMEDY_VERBS = frozenset(
     "add call check choose connect correct draw fix give install load lock lower merge move name pass raise "
-    "remove rename run save select simulate split swap use".split()
+    "put remove rename run save select simulate split start swap use write".split()
 )
 """The verbs a message's what-to-do clause may start with (imperatives a user can act on)."""
 
@@ -204,7 +204,9 @@ def render_catalogue() -> str:
         "Limits: a URDF file has at most 10 MB, 1000 links and 1000 joints of which 100 move,",
         "and 100 000 XML elements (`puma_control.model.urdf_checks`); a saved result expands to at most 256 MiB",
         "(`SimulationResult.load(path, max_bytes=...)`); a simulation records at most 10 million",
-        "rows (`puma_control.simulation.run_checks`).",
+        "rows (`puma_control.simulation.run_checks`); a 3-D animation has at most 20 000 frames, and a",
+        "viewer connects only to a Meshcat server on 127.0.0.1 that answers within 2 s",
+        "(`puma_control.viz.view_checks`).",
         "",
         "Ctrl-C (`KeyboardInterrupt`) inside `Simulator.run` raises `SimulationInterruptedError`, whose",
         "`result` holds every row finished before (status `interrupted`) and whose `__cause__` is the",

@@ -21,12 +21,16 @@ def _cmd_replay(args: argparse.Namespace) -> int:
     from puma_control.simulation.result import SimulationResult
     from puma_control.viz.result_pages import save_result_html
     from puma_control.viz.result_scene import result_model, show_result
+    from puma_control.viz.view_checks import meshcat_available, package_folders, writable_page
 
     source = Path(args.result)
     if not source.is_file():
-        raise InvalidInputError(f"{source}: no such result file (write one with `puma-control run NAME`)")
-    if args.fps <= 0:
-        raise InvalidInputError(f"--fps must be positive, got {args.fps}")
+        raise InvalidInputError(f"{source}: no such result file; write one with `puma-control run NAME`")
+    if not args.fps > 0:  # also NaN
+        raise InvalidInputError(f"--fps is {args.fps}; pass a number of frames per second > 0")
+    page = None if args.live else writable_page(Path(args.html) if args.html else _default_page(source))
+    meshcat_available()
+    package_folders(args.package_dir)
     result = SimulationResult.load(source)
     if args.live:
         import time
@@ -43,7 +47,7 @@ def _cmd_replay(args: argparse.Namespace) -> int:
             return 0
         finally:
             viewer.close()
-    page = Path(args.html) if args.html else _default_page(source)
+    assert page is not None
     save_result_html(result, page, fps=args.fps, package_dirs=args.package_dir)
     status = "completed" if result.completed else f"stopped early ({result.metadata.get('status')})"
     print(f"{source}: {len(result)} rows, t = {result.t[0]:.6g} to {result.t[-1]:.6g} s, {status}")

@@ -28,6 +28,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     selected = [get_scenario(name) for name in args.names]  # fail early on a typo
     check_output_folder(args.out)  # before any simulation runs
+    if args.view:
+        from puma_control.viz.view_checks import meshcat_available
+
+        meshcat_available()
     for entry in selected:
         with simulation_progress(entry.name, quiet=args.quiet):
             run = entry.run(quick=args.quick)

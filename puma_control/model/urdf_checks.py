@@ -126,7 +126,9 @@ def check_urdf_structure(file: Path, root: etree._Element) -> URDFSummary:
         return URDFError(f"invalid URDF file {file}: {message}")
 
     if root.tag != "robot":
-        raise fail(f"the root element is <{root.tag}>, expected <robot>; pass a URDF file (convert SDF or xacro to URDF first)")
+        raise fail(
+            f"the root element is <{root.tag}>, expected <robot>; pass a URDF file (convert SDF or xacro to URDF first)"
+        )
     summary = URDFSummary(robot=required(root, "name", "<robot>", fail))
     materials = check_materials(root, fail)
     links = [child for child in root if child.tag == "link"]
@@ -154,14 +156,16 @@ def check_urdf_structure(file: Path, root: etree._Element) -> URDFSummary:
     if moving > MAX_URDF_MOVING_JOINTS:
         raise fail(
             f"it has {moving} moving joints, more than the limit of {MAX_URDF_MOVING_JOINTS}; "
-            "fix the joints that should not move to type \"fixed\""
+            'fix the joints that should not move to type "fixed"'
         )
     for joint in joints:
         mimic = joint.find("mimic")
         if mimic is not None:
             target = required(mimic, "joint", f"joint {joint.get('name')!r}: <mimic>", fail)
             if target not in summary.joints:
-                raise fail(f"joint {joint.get('name')!r} mimics joint {target!r}, which does not exist; name an existing joint in <mimic>")
+                raise fail(
+                    f"joint {joint.get('name')!r} mimics joint {target!r}, which does not exist; name an existing joint in <mimic>"
+                )
             for attribute in ("multiplier", "offset"):
                 number(mimic, attribute, f"joint {joint.get('name')!r}: <mimic>", fail, default=0.0)
     _check_tree(summary, fail)
@@ -180,7 +184,9 @@ def _check_joint(joint: etree._Element, name: str, known_links: set[str], fail) 
             raise fail(f"{where} has no <{end} link=...>; add it")
         link = required(element, "link", f"{where}: <{end}>", fail)
         if link not in known_links:
-            raise fail(f"{where} names {end} link {link!r}, which is not a <link> of the file; add that link or correct the name")
+            raise fail(
+                f"{where} names {end} link {link!r}, which is not a <link> of the file; add that link or correct the name"
+            )
         ends.append(link)
     if ends[0] == ends[1]:
         raise fail(f"{where} connects link {ends[0]!r} to itself; give it another parent or child link")

@@ -54,7 +54,9 @@ def _check_material(material: etree._Element, where: str, fail, *, defined: set[
         except ValueError:
             rgba = []
         if len(rgba) != 4 or not all(0.0 <= value <= 1.0 for value in rgba):
-            raise fail(f"{where}: <color rgba={text!r}> must be four numbers in [0, 1]; give them in [0, 1] (255 is 1.0)")
+            raise fail(
+                f"{where}: <color rgba={text!r}> must be four numbers in [0, 1]; give them in [0, 1] (255 is 1.0)"
+            )
     elif material.find("texture") is None and (top_level or material.get("name") not in defined):
         raise fail(
             f"{where} has no <color rgba=...> or <texture> and names no top-level <material>; "
@@ -180,7 +182,9 @@ def vector(element: etree._Element, attribute: str, where: str, fail, default: s
     try:
         values = [float(part) for part in parts]
     except ValueError:
-        raise fail(f"{where} {attribute}={text!r} is not three numbers; give three numbers separated by spaces") from None
+        raise fail(
+            f"{where} {attribute}={text!r} is not three numbers; give three numbers separated by spaces"
+        ) from None
     if not all(math.isfinite(value) for value in values):
         raise fail(f"{where} {attribute}={text!r} has NaN or inf; give finite numbers")
     return values

@@ -49,7 +49,7 @@ def frame_points(
     """
     points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     if len(points) == 0 or not np.isfinite(points).all():
-        raise InvalidInputError("frame_points needs at least one finite point of shape (3,)")
+        raise InvalidInputError("frame_points needs at least one finite point of shape (3,); pass finite points")
     if not 0.0 < fill <= 1.0:
         raise InvalidInputError(f"fill must be in (0, 1], got {fill}")
     if not margin > 0.0:

@@ -16,7 +16,7 @@ import xml.etree.ElementTree as ElementTree
 from collections.abc import Sequence
 from pathlib import Path
 
-from puma_control.errors import URDFError
+from puma_control.errors import URDFError, unknown_name
 
 _PACKAGE = "package://"
 _FILE = "file://"
@@ -59,7 +59,7 @@ def resolve_mesh(filename: str, urdf: Path, folders: Sequence[Path]) -> Path:
     hint = (
         f"; pass package_dirs=[the folder that contains the package folder {filename[len(_PACKAGE) :].split('/')[0]!r}]"
         if filename.startswith(_PACKAGE)
-        else ""
+        else "; put the mesh there or correct the filename in the URDF"
     )
     raise URDFError(f"{urdf}: mesh {filename!r} not found (looked for {where}){hint}")
 
@@ -77,7 +77,7 @@ def urdf_with_absolute_meshes(urdf: Path, package_dirs: Sequence[str | Path] = (
     try:
         tree = ElementTree.parse(urdf)
     except (ElementTree.ParseError, OSError) as exc:
-        raise URDFError(f"{urdf}: cannot read it as XML ({exc})") from exc
+        raise URDFError(f"{urdf}: cannot read it as XML ({exc}); pass a URDF file (check the path)") from exc
     folders = search_folders(urdf, package_dirs)
     for mesh in tree.getroot().iter("mesh"):
         filename = mesh.get("filename")
@@ -113,6 +113,8 @@ def visual_models(urdf: str | Path, locked_joints: dict[str, float] | None = Non
         reference = pin.neutral(full)
         ids = []
         for name, value in locked_joints.items():
+            if not full.existJointName(name):
+                raise unknown_name("joint", name, [str(n) for n in full.names[1:]])
             joint_id = full.getJointId(name)
             reference[full.joints[joint_id].idx_q] = value
             ids.append(joint_id)

@@ -18,37 +18,42 @@ from __future__ import annotations
 
 import contextlib
 import io
+import math
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from puma_control.errors import InvalidInputError, MissingDependencyError, UnsupportedOperationError
+from puma_control.errors import InvalidInputError, UnsupportedOperationError
 from puma_control.model.pinocchio_model import PinocchioModel
 from puma_control.validation import as_positive_scalar, as_vector
-from puma_control.viz.camera import DEFAULT_DIRECTION, frame_points, to_camera_axes
 from puma_control.viz.mesh_paths import visual_models
-from puma_control.viz.shapes import grid_segments, rotation_taking_y_to, tube_mesh
+from puma_control.viz.scene_drawing import SceneDrawing
 from puma_control.viz.static_scene import SceneRecorder
+from puma_control.viz.view_checks import (
+    MAX_FRAMES,
+    meshcat_available,
+    package_folders,
+    reachable_zmq_url,
+    scene_root,
+    writable_page,
+)
 
 if TYPE_CHECKING:
     from puma_control.simulation.result import SimulationResult
 
-_SCENE_ROOTS = ("/meshcat", "/Axes")  # moved together so the camera's target is the origin
-
 
 def _meshcat():
-    try:
-        import meshcat
-        import meshcat.geometry
-        from pinocchio.visualize import MeshcatVisualizer
-    except ImportError as exc:  # pragma: no cover - meshcat is a runtime dependency
-        raise MissingDependencyError("the 3-D view needs meshcat: pip install meshcat") from exc
+    meshcat_available()
+    import meshcat
+    import meshcat.geometry
+    from pinocchio.visualize import MeshcatVisualizer
+
     return meshcat, MeshcatVisualizer
 
 
-class MeshcatViewer:
+class MeshcatViewer(SceneDrawing):
     """Meshcat view of a :class:`PinocchioModel` built from a URDF file.
 
     Args:
@@ -59,6 +64,14 @@ class MeshcatViewer:
         package_dirs: Folders that contain the URDF's ``package://`` packages (the folders
             above the URDF file are searched too).
         root: Name of the robot's node in the scene.
+
+    Raises:
+        UnsupportedOperationError: The model was not loaded from a URDF file.
+        InvalidInputError: A ``zmq_url`` with no Meshcat server of this machine behind it,
+            ``package_dirs`` that do not exist, a bad ``root`` (see
+            :mod:`puma_control.viz.view_checks`), or a URDF of another size than the model.
+        URDFError: The URDF or one of its meshes cannot be read.
+        MissingDependencyError: meshcat cannot be imported.
     """
 
     def __init__(
@@ -71,7 +84,10 @@ class MeshcatViewer:
         root: str = "robot",
     ) -> None:
         meshcat, visualizer_class = _meshcat()
-        urdf = model.metadata.get("urdf")
+        root, package_dirs = scene_root(root), package_folders(package_dirs)
+        if zmq_url is not None:
+            zmq_url = reachable_zmq_url(zmq_url)
+        urdf = getattr(model, "metadata", {}).get("urdf")
         if not urdf:
             raise UnsupportedOperationError(
                 "the 3-D view needs a model loaded from a URDF file, and this one has none; "
@@ -79,7 +95,10 @@ class MeshcatViewer:
             )
         full, visual = visual_models(urdf, model.metadata.get("locked_joints") or {}, package_dirs)
         if full.nq != model.nq:
-            raise InvalidInputError(f"the URDF {urdf} has {full.nq} joints but the model {model.nq}")
+            raise InvalidInputError(
+                f"the URDF {urdf} has {full.nq} joints but the model {model.nq}; "
+                "draw the model with the URDF it was loaded from"
+            )
         self.model = model
         self._server = None
         self._recorder: SceneRecorder | None = None
@@ -112,7 +131,11 @@ class MeshcatViewer:
         return self.viewer.url()
 
     def display(self, q: np.ndarray) -> None:
-        """Show the robot at joint positions ``q`` [rad] (or [m] for prismatic joints)."""
+        """Show the robot at joint positions ``q`` [rad] (or [m] for prismatic joints).
+
+        Args:
+            q: Joint positions, shape (nq,), finite.
+        """
         self._visualizer.display(as_vector(q, self.model.nq, "q"))
 
     def animate(
@@ -137,7 +160,13 @@ class MeshcatViewer:
         configurations = np.asarray(configurations, dtype=np.float64)
         if configurations.ndim != 2 or configurations.shape[1] != self.model.nq or len(configurations) == 0:
             raise InvalidInputError(
-                f"configurations must have shape (frames >= 1, {self.model.nq}), got {configurations.shape}"
+                f"configurations must have shape (frames >= 1, {self.model.nq}), got {configurations.shape}; "
+                "pass one row of joint positions per frame"
+            )
+        if len(configurations) > MAX_FRAMES or not np.isfinite(configurations).all():
+            raise InvalidInputError(
+                f"configurations must be finite, at most {MAX_FRAMES} frames, got {len(configurations)} frames "
+                f"with {int((~np.isfinite(configurations)).any(axis=1).sum())} non-finite; pass fewer, finite frames"
             )
         animation = meshcat.animation.Animation(default_framerate=as_positive_scalar(fps, "fps"))
         live = self._visualizer.viewer
@@ -165,98 +194,6 @@ class MeshcatViewer:
 
         show_result(self, result, fps=fps, speed=speed)
 
-    def robot_points(self, q: np.ndarray) -> np.ndarray:
-        """World positions of the base and every joint at configuration ``q``, in [m], shape
-        (njoints, 3): what the camera keeps in view.
-
-        Args:
-            q: Joint positions, shape (nq,).
-        """
-        import pinocchio as pin
-
-        model, data = self._visualizer.model, self._visualizer.data
-        pin.forwardKinematics(model, data, as_vector(q, self.model.nq, "q"))
-        return np.array([placement.translation for placement in data.oMi])
-
-    def add_wall(
-        self,
-        name: str,
-        point: np.ndarray,
-        normal: np.ndarray,
-        *,
-        size: float = 0.5,
-        thickness: float = 0.01,
-        color: int = 0x8888CC,
-    ) -> None:
-        """Draw a wall: a square plate in a plane, its body behind the plane.
-
-        Args:
-            name: Node name, under ``environment/``.
-            point: Centre of the plate's face, world, in [m], shape (3,).
-            normal: Normal of the plane pointing out of the wall, world, shape (3,) (any length).
-            size: Side of the plate, in [m].
-            thickness: Thickness of the plate, in [m].
-            color: RGB colour, as 0xRRGGBB.
-        """
-        normal = as_vector(normal, 3, "normal")
-        normal = normal / np.linalg.norm(normal)
-        transform = np.eye(4)
-        transform[:3, :3] = rotation_taking_y_to(normal)
-        transform[:3, 3] = as_vector(point, 3, "point") - 0.5 * thickness * normal
-        node = self.viewer[f"environment/{name}"]
-        node.set_object(
-            self._geometry.Box([size, thickness, size]),
-            self._geometry.MeshLambertMaterial(color=color, opacity=0.55, transparent=True),
-        )
-        node.set_transform(transform)
-
-    def add_path(self, name: str, points: np.ndarray, *, color: int = 0x22AA22, radius: float = 0.004) -> None:
-        """Draw a tube of ``radius`` [m] through ``points`` [m], shape (N, 3), world (for
-        example the end-effector path).
-
-        Args:
-            name: Node name, under ``paths/``.
-            points: The path, world, in [m], shape (N >= 2, 3).
-            color: RGB colour, as 0xRRGGBB.
-            radius: Tube radius, in [m].
-        """
-        points = np.asarray(points, dtype=np.float64)
-        if points.ndim != 2 or points.shape[1] != 3 or len(points) < 2:
-            raise InvalidInputError(f"points must have shape (N >= 2, 3), got {points.shape}")
-        vertices, faces = tube_mesh(points, as_positive_scalar(radius, "radius"))
-        self.viewer[f"paths/{name}"].set_object(
-            self._geometry.TriangularMeshGeometry(vertices, faces), self._geometry.MeshLambertMaterial(color=color)
-        )
-
-    def _add_floor(self, half_size: float = 1.0, spacing: float = 0.1) -> None:
-        """Replace meshcat's grid by one in the robot's base plane that moves with the scene."""
-        self.viewer["/Grid"].set_property("visible", False)
-        ends = grid_segments(np.zeros(3), half_size, spacing)
-        self.viewer["floor"].set_object(
-            self._geometry.LineSegments(
-                self._geometry.PointsGeometry(ends.T), self._geometry.LineBasicMaterial(color=0x9999AA)
-            )
-        )
-
-    def frame_camera(self, points: np.ndarray, *, direction: np.ndarray = DEFAULT_DIRECTION, fill: float = 0.9) -> None:
-        """Aim the camera at the centre of ``points`` from ``direction`` so that they span
-        ``fill`` of the view's height.
-
-        The scene (robot, environment, paths, floor, axes) is shifted so that this centre is at
-        the origin, where meshcat's orbit controls turn the camera.
-
-        Args:
-            points: Points to keep in view, world, in [m], shape (N, 3).
-            direction: From the centre toward the camera, world.
-            fill: Share of the view's height the points' bounding sphere spans, in (0, 1].
-        """
-        target, position = frame_points(points, direction=direction, fill=fill)
-        shift = np.eye(4)
-        shift[:3, 3] = -target
-        for node in _SCENE_ROOTS:
-            self.viewer[node].set_transform(shift)
-        self.viewer["/Cameras/default/rotated/<object>"].set_property("position", to_camera_axes(position - target))
-
     def page(self) -> str:
         """The current scene (and animation) as one HTML page that opens from a file."""
         if self._recorder is not None:
@@ -269,10 +206,16 @@ class MeshcatViewer:
 
         Args:
             path: The file to write (its folder is created).
+
+        Raises:
+            InvalidInputError: ``path`` is a folder, under a file, or cannot be written.
         """
-        out = Path(path)
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(self.page(), encoding="utf-8")
+        out = writable_page(path)
+        page = self.page()
+        try:
+            out.write_text(page, encoding="utf-8")
+        except OSError as exc:
+            raise InvalidInputError(f"cannot write the page {out}: {exc.strerror or exc}; pass another path") from exc
         return out
 
     def notebook_view(self, height: int = 480):
@@ -286,6 +229,13 @@ class MeshcatViewer:
         from html import escape
 
         from IPython.display import HTML
+
+        try:
+            pixels = float(height)
+        except (TypeError, ValueError):
+            pixels = math.nan
+        if not (math.isfinite(pixels) and 50 <= pixels <= 10_000):
+            raise InvalidInputError(f"height is {height!r}; pass a number of pixels in [50, 10000] (default 480)")
 
         return HTML(
             f'<div style="height: {int(height)}px; width: 100%; resize: vertical; overflow: hidden">'

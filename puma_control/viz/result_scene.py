@@ -16,11 +16,10 @@ from typing import Any
 
 import numpy as np
 
-from puma_control.errors import InvalidInputError, UnsupportedOperationError
 from puma_control.model.pinocchio_model import PinocchioModel
 from puma_control.simulation.result import SimulationResult
-from puma_control.validation import as_positive_scalar
 from puma_control.viz.shapes import rotation_taking_y_to
+from puma_control.viz.view_checks import animation_frames, check_result_for_view, plant_description
 
 ACTUAL_COLOR = 0xCC2222
 REFERENCE_COLOR = 0x22AA22
@@ -40,13 +39,10 @@ def result_model(result: SimulationResult) -> PinocchioModel:
 
     Raises:
         UnsupportedOperationError: The metadata names no URDF file.
+        InvalidInputError: The metadata's plant is not a description of a URDF robot.
+        URDFFileNotFoundError: The URDF file is gone.
     """
-    plant = result.metadata.get("plant", {})
-    if not plant.get("urdf"):
-        raise UnsupportedOperationError(
-            "the result's metadata names no URDF file, so its robot cannot be drawn; "
-            "draw it with MeshcatViewer(plant_model).show_result(result) and the plant's model"
-        )
+    plant = plant_description(result.metadata)
     return PinocchioModel.from_urdf(
         plant["urdf"], locked_joints=plant.get("locked_joints"), ee_frame=plant.get("ee_frame"), validate=False
     )
@@ -118,12 +114,16 @@ def show_result(viewer: Any, result: SimulationResult, *, fps: float = 30.0, spe
         result: The simulation.
         fps: Frames per second of the animation.
         speed: Playback speed (1 = real time).
+
+    Raises:
+        InvalidInputError: What :func:`~puma_control.viz.view_checks.check_result_for_view`
+            and :func:`~puma_control.viz.view_checks.animation_frames` refuse, before
+            anything is drawn.
     """
     import meshcat.geometry as geometry
 
-    if result.q.shape[1] != viewer.model.nq:
-        raise InvalidInputError(f"the result has {result.q.shape[1]} joints but the viewer's robot {viewer.model.nq}")
-    fps, speed = as_positive_scalar(fps, "fps"), as_positive_scalar(speed, "speed")
+    check_result_for_view(result, viewer.model.nq)
+    fps, speed = animation_frames(float(result.t[-1] - result.t[0]), fps, speed)
     rows = _frame_rows(result, fps, speed)
     actual = result.ee_position
     reference = reference_path(result, viewer.model)
