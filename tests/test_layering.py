@@ -39,3 +39,20 @@ def test_the_checker_flags_a_core_module_importing_the_report_layer():
 
 def test_package_has_no_cycle_and_keeps_its_layers():
     assert import_graph.violations(import_graph.import_graph()) == []
+
+
+def test_the_checker_flags_a_module_over_the_line_limit(tmp_path):
+    package = tmp_path / "puma_control"
+    (package / "core").mkdir(parents=True)
+    (package / "core" / "long.py").write_text("x = 1\n" * (import_graph.MAX_MODULE_LINES + 1))
+    (package / "core" / "short.py").write_text("x = 1\n" * import_graph.MAX_MODULE_LINES)
+    found = import_graph.oversized(import_graph.module_lengths(package))
+    assert found == [
+        f"module puma_control.core.long has {import_graph.MAX_MODULE_LINES + 1} lines "
+        f"(more than {import_graph.MAX_MODULE_LINES}): split it by concept"
+    ]
+
+
+def test_no_module_is_over_300_lines():
+    assert import_graph.MAX_MODULE_LINES == 300
+    assert import_graph.oversized(import_graph.module_lengths()) == []

@@ -10,7 +10,8 @@ Rules:
 - no import cycle between modules;
 - the core (every sub-package but ``report`` and ``cli``) never imports the report layer;
 - the sub-package rules of :data:`FORBIDDEN`: controllers see robots only through the
-  ``RobotModel`` protocol, models never import controllers, and so on.
+  ``RobotModel`` protocol, models never import controllers, and so on;
+- no module longer than :data:`MAX_MODULE_LINES` lines (one concept per module).
 """
 
 from __future__ import annotations
@@ -39,13 +40,18 @@ FORBIDDEN: dict[str, tuple[str, ...]] = {
 """For a core sub-package, the sub-packages (or ``package.module``) it must not import."""
 
 
-def module_name(path: Path) -> str:
+MAX_MODULE_LINES = 300
+"""The longest a module may be, in lines (all lines: code, docstrings, comments, blanks)."""
+
+
+def module_name(path: Path, root: Path = ROOT) -> str:
     """Dotted module name of a file of the package.
 
     Args:
-        path: A ``.py`` file under :data:`ROOT`.
+        path: A ``.py`` file under ``root``.
+        root: The package folder.
     """
-    parts = list(path.relative_to(ROOT.parent).with_suffix("").parts)
+    parts = list(path.relative_to(root.parent).with_suffix("").parts)
     if parts[-1] == "__init__":
         parts.pop()
     return ".".join(parts)
@@ -94,7 +100,7 @@ def import_graph(root: Path = ROOT) -> dict[str, set[str]]:
         root: The package folder.
     """
     files = sorted(root.rglob("*.py"))
-    modules = {module_name(f): f for f in files}
+    modules = {module_name(f, root): f for f in files}
     graph: dict[str, set[str]] = {}
     for name, path in modules.items():
         tree = ast.parse(path.read_text(), filename=str(path))
@@ -185,17 +191,50 @@ def layer_graph(graph: dict[str, set[str]]) -> dict[str, set[str]]:
     return out
 
 
+def layer_of(module: str) -> str:
+    """The layer of a module: ``"cli"``, ``"report"`` or ``"core"``.
+
+    Args:
+        module: Dotted module name.
+    """
+    part = subpackage(module)
+    return part if part in REPORT_LAYER else "core"
+
+
 def lines_of_code(root: Path = ROOT) -> dict[str, int]:
-    """Non-blank lines per layer (``core``, ``report``), for the package under ``root``.
+    """Non-blank lines per layer (``core``, ``report``, ``cli``), for the package under ``root``.
 
     Args:
         root: The package folder.
     """
-    counts = {"core": 0, "report": 0}
+    counts = {"core": 0, "report": 0, "cli": 0}
     for path in root.rglob("*.py"):
-        layer = "report" if subpackage(module_name(path)) in REPORT_LAYER else "core"
-        counts[layer] += sum(1 for line in path.read_text().splitlines() if line.strip())
+        counts[layer_of(module_name(path, root))] += sum(1 for line in path.read_text().splitlines() if line.strip())
     return counts
+
+
+def module_lengths(root: Path = ROOT) -> dict[str, int]:
+    """Module -> its length in lines, longest first, for every module under ``root``.
+
+    Args:
+        root: The package folder.
+    """
+    lengths = {module_name(p, root): len(p.read_text().splitlines()) for p in root.rglob("*.py")}
+    return dict(sorted(lengths.items(), key=lambda item: (-item[1], item[0])))
+
+
+def oversized(lengths: dict[str, int], limit: int = MAX_MODULE_LINES) -> list[str]:
+    """One sentence for each module longer than ``limit`` lines.
+
+    Args:
+        lengths: Module -> length in lines, as from :func:`module_lengths`.
+        limit: The longest allowed, in lines.
+    """
+    return [
+        f"module {module} has {n} lines (more than {limit}): split it by concept"
+        for module, n in lengths.items()
+        if n > limit
+    ]
 
 
 def main() -> int:
@@ -209,10 +248,10 @@ def main() -> int:
     print("== modules")
     for module, targets in sorted(graph.items()):
         print(f"  {module[short:] or PACKAGE} -> {', '.join(sorted(t[short:] for t in targets)) or '-'}")
-    sizes = sorted(((sum(1 for _ in p.open()), module_name(p)) for p in ROOT.rglob("*.py")), reverse=True)
-    print(f"== largest modules: {', '.join(f'{name[short:]} ({n} lines)' for n, name in sizes[:5])}")
+    lengths = module_lengths()
+    print(f"== largest modules: {', '.join(f'{name[short:]} ({n} lines)' for name, n in list(lengths.items())[:5])}")
     print(f"== lines of code (non-blank): {lines_of_code()}")
-    found = violations(graph)
+    found = violations(graph) + oversized(lengths)
     print(f"== {len(found)} violation(s)")
     for line in found:
         print(f"  {line}")
