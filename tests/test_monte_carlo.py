@@ -134,3 +134,58 @@ def test_every_monte_carlo_claim_is_a_registered_claim_the_theory_does_not_guara
     for claim in claims_monte_carlo.MISMATCH_CLAIMS:
         assert claim.claim is registered[claim.key]
         assert not registered[claim.key].guaranteed
+
+
+def test_reproduce_monte_carlo_adds_the_section_and_resumes(tmp_path, monkeypatch, capsys):
+    """``reproduce --monte-carlo 1`` (one study, to keep it short): the section is in the
+    report, the files in OUT/monte_carlo/, and a second run resumes the plant."""
+    import json
+
+    from puma_control.cli import main
+    from puma_control.report import reproduction
+    from puma_control.report.studies import computed_torque
+
+    monkeypatch.setattr(reproduction, "study_names", lambda: ("ct-matched",))
+    monkeypatch.setattr(reproduction, "all_claims", lambda: [computed_torque.C01])
+    arguments = ["reproduce", "--quick", "--jobs", "1", "--monte-carlo", "1", "--out", str(tmp_path)]
+    assert main(arguments) == 0
+    report = (tmp_path / "report.md").read_text()
+    assert "## Monte Carlo of the model-mismatch claims over 1 plants" in report
+    for key in ("C02", "C19", "C23", "C33"):
+        assert f"| {key} |" in report.split("## Monte Carlo")[1]
+    folder = tmp_path / "monte_carlo"
+    assert {"claims-monte-carlo.csv", "claims-monte-carlo.json", "claims-monte-carlo.md"} <= {
+        path.name for path in folder.iterdir()
+    }
+    assert main(arguments) == 0  # the folder survives the second reproduction, and its plant is read back
+    metadata = json.loads((folder / "claims-monte-carlo.json").read_text())
+    assert metadata["resumed_points"] == 1 and metadata["computed_points"] == 0
+    assert "Monte Carlo of the model-mismatch claims over 1 plants" in (tmp_path / "report.html").read_text()
+
+
+@pytest.mark.parametrize("samples", [-1, True])
+def test_a_bad_monte_carlo_count_is_refused_before_any_work(tmp_path, samples):
+    from puma_control.report import reproduce
+
+    with pytest.raises(InvalidInputError, match="monte_carlo"):
+        reproduce(tmp_path / "out", monte_carlo=samples)
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_readme_section_is_replaced_between_its_markers_and_missing_markers_stop_the_sweep(tmp_path, capsys):
+    from puma_control.cli import main
+    from puma_control.errors import ReportError
+    from puma_control.report.monte_carlo_section import markers, update_readme_section
+
+    start, end = markers("claims-monte-carlo")
+    readme = tmp_path / "README.md"
+    readme.write_text(f"# x\n\n{start}\nold table\n{end}\n\ntail\n")
+    update_readme_section(readme, "claims-monte-carlo", "| new | table |")
+    assert readme.read_text() == f"# x\n\n{start}\n| new | table |\n{end}\n\ntail\n"
+    bare = tmp_path / "BARE.md"
+    bare.write_text("# no markers\n")
+    with pytest.raises(ReportError, match="markers"):
+        update_readme_section(bare, "claims-monte-carlo", "x")
+    out = tmp_path / "sweep"
+    assert main(["sweep", "claims-monte-carlo", "--samples", "1", "--out", str(out), "--readme", str(bare)]) != 0
+    assert "markers" in capsys.readouterr().err and not out.exists()  # refused before any plant ran

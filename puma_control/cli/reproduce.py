@@ -1,5 +1,6 @@
 """``puma-control reproduce``: every study of the source report, its figures and the claims
-table; ``--readme-table`` rewrites the README's claims table from a run."""
+table; ``--beyond`` adds the studies beyond the report, ``--monte-carlo N`` the claims Monte
+Carlo's section; ``--readme-table`` rewrites the README's claims table from a run."""
 
 from __future__ import annotations
 
@@ -27,7 +28,9 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     from puma_control.report import reproduce
     from puma_control.report.readme_table import update_readme
 
-    reproduction = reproduce(args.out, quick=args.quick, jobs=args.jobs)
+    reproduction = reproduce(
+        args.out, quick=args.quick, jobs=args.jobs, beyond=args.beyond, monte_carlo=args.monte_carlo
+    )
     _print_claims(reproduction)
     print(f"wrote {reproduction.markdown} and {reproduction.html} (figures in {reproduction.html.parent / 'figures'})")
     print(f"total time {reproduction.wall_time:.1f} s")
@@ -58,6 +61,19 @@ def register(sub) -> None:
     repro.add_argument("--out", default="reproduction", help="output folder (default: ./reproduction)")
     repro.add_argument("--quick", action="store_true", help="shortened runs (for tests)")
     repro.add_argument("--jobs", type=int, default=None, help="worker processes, at least 1 (default: one per core)")
+    repro.add_argument(
+        "--beyond",
+        action="store_true",
+        help="also run the studies beyond the source report (maps, identification, adaptive convergence)",
+    )
+    repro.add_argument(
+        "--monte-carlo",
+        type=int,
+        default=0,
+        metavar="N",
+        help="after the studies, the claims Monte Carlo over N seeded plants (resumable, in OUT/monte_carlo/) "
+        "as a section of the report",
+    )
     repro.add_argument(
         "--readme-table",
         metavar="README",

@@ -11,10 +11,11 @@ from puma_control.cli.output_checks import check_output_folder
 def _cmd_list(args: argparse.Namespace) -> int:
     from puma_control.report.studies import scenarios
 
-    registered = scenarios()
+    registered = scenarios(beyond=True)
     width = max(len(name) for name in registered)
     for name, entry in registered.items():
-        print(f"{name:{width}s}  {entry.summary}")
+        mark = "[beyond the report] " if entry.beyond_report else ""
+        print(f"{name:{width}s}  {mark}{entry.summary}")
     return 0
 
 

@@ -113,6 +113,10 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         return 0
     target = get_sweep_target(args.target)
     design = _design(args, target)  # every input is checked before anything runs
+    if args.readme:
+        from puma_control.report.monte_carlo_section import check_readme_markers
+
+        check_readme_markers(args.readme, target.name)
     backend = _backend(args)
     out = Path(args.out)
     checkpoint = Path(args.checkpoint) if args.checkpoint else out / f"{target.name}.checkpoint.jsonl"
@@ -152,6 +156,10 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         text = target.report(table)
         (out / f"{target.name}.md").write_text(text + "\n")
         print(text)
+        if args.readme:
+            from puma_control.report.monte_carlo_section import update_readme_section
+
+            print(f"updated the {target.name} section of {update_readme_section(args.readme, target.name, text)}")
     return 0
 
 
@@ -164,6 +172,12 @@ def register(sub) -> None:
     sweep = sub.add_parser("sweep", help="run a target over a grid or random samples of its parameters")
     sweep.add_argument("target", nargs="?", help="sweep target (see --list)")
     sweep.add_argument("--list", action="store_true", help="list the sweep targets and their parameters")
+    sweep.add_argument(
+        "--readme",
+        metavar="README",
+        default=None,
+        help="write the target's summary between its sweep:TARGET markers in this README.md",
+    )
     sweep.add_argument(
         "--grid", action="append", default=[], metavar="NAME=VALUES", help="grid axis: a,b,c or START:STOP:COUNT"
     )

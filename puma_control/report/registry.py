@@ -18,10 +18,15 @@ module in it) that ends with::
     ))
 
 Nothing else needs an edit: ``puma-control list`` and ``run`` read :func:`studies`, and
-``reproduce`` runs every registered study (in the order ``order`` gives), evaluates every
+``reproduce`` runs every registered study of the source report (in the order ``order`` gives), evaluates every
 study's claims and schedules the runs from the durations the previous run recorded
 (:mod:`puma_control.report.schedule`). The step and the run lengths come from
 :mod:`puma_control.report.defaults`.
+
+A study beyond the source report (``beyond_report=True``: the maps, identification, the
+adaptive estimates' convergence) is listed and run by name like the others; ``reproduce``
+leaves it out (its run time is the report's, and its claims are not the report's) unless
+asked with ``--beyond``.
 
 ``simulate`` must be a module-level function (it runs in worker processes); ``figures`` and
 ``notes`` are plain functions of the run's results and metrics, with no state of their own.
@@ -128,6 +133,9 @@ class Study:
         notes: ``notes(metrics) -> [line]``, or None.
         claims: The source report's claims that this study's metrics decide.
         order: Position in the report (smaller first).
+        beyond_report: A study beyond the source report (maps, identification, ...):
+            ``list`` shows it and ``run`` runs it, but ``reproduce`` runs it only with
+            ``--beyond``, and its claims are not the source report's.
     """
 
     name: str
@@ -139,6 +147,7 @@ class Study:
     notes: NotesFunction | None = None
     claims: tuple[Claim, ...] = ()
     order: int = 10_000
+    beyond_report: bool = False
 
     def run(self, quick: bool = False) -> ScenarioRun:
         """Simulate the study and attach its notes and figure function.
@@ -176,10 +185,15 @@ def register(study: Study) -> Study:
     return study
 
 
-def studies() -> dict[str, Study]:
-    """All registered studies, by name, in the report's order (importing
-    :mod:`puma_control.report`, or its ``studies`` package, registers every study)."""
-    return {study.name: study for study in sorted(_REGISTRY.values(), key=lambda s: (s.order, s.name))}
+def studies(*, beyond: bool = False) -> dict[str, Study]:
+    """The registered studies of the source report, by name, in the report's order
+    (importing :mod:`puma_control.report`, or its ``studies`` package, registers every study).
+
+    Args:
+        beyond: Also the studies beyond the source report (``beyond_report``), after them.
+    """
+    chosen = [study for study in _REGISTRY.values() if beyond or not study.beyond_report]
+    return {study.name: study for study in sorted(chosen, key=lambda s: (s.beyond_report, s.order, s.name))}
 
 
 def get_study(name: str) -> Study:
@@ -207,7 +221,7 @@ def all_claims(registered: Mapping[str, Study] | None = None) -> list[Claim]:
     """Every registered study's claims, ordered by key.
 
     Args:
-        registered: The studies (default: the registry).
+        registered: The studies (default: the source report's, :func:`studies`).
     """
     chosen = studies() if registered is None else registered
     return sorted((claim for study in chosen.values() for claim in study.claims), key=lambda claim: claim.key)

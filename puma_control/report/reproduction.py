@@ -10,7 +10,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from puma_control.errors import InvalidInputError
 from puma_control.report.claims import ClaimResult, Metrics, evaluate_claims, failed_guarantees, unevaluated
+from puma_control.report.monte_carlo_section import FOLDER as MONTE_CARLO_FOLDER
+from puma_control.report.monte_carlo_section import monte_carlo_table, run_claims_monte_carlo
 from puma_control.report.output_folder import FolderLock, clear_previous_reproduction, prepare_output_folder
 from puma_control.report.registry import all_claims
 from puma_control.report.report_tables import report_tables
@@ -20,9 +23,14 @@ from puma_control.report.studies import studies
 from puma_control.report.writer import REPORT_TITLE, Table, write_html, write_markdown
 
 
-def study_names() -> tuple[str, ...]:
-    """The studies the reproduction runs: every registered study, in the report's order."""
-    return tuple(studies())
+def study_names(beyond: bool = False) -> tuple[str, ...]:
+    """The studies the reproduction runs: every registered study of the source report, in the
+    report's order (and with ``beyond`` the studies beyond it, after them).
+
+    Args:
+        beyond: Also the studies beyond the source report.
+    """
+    return tuple(studies(beyond=beyond))
 
 
 @dataclass
@@ -69,6 +77,8 @@ def reproduce(
     quick: bool = False,
     jobs: int | None = None,
     report: Callable[[str], None] | None = None,
+    beyond: bool = False,
+    monte_carlo: int = 0,
 ) -> Reproduction:
     """Run every study and write ``report.md`` and ``report.html`` into ``out_dir`` (with
     ``figures/``, ``results/`` and ``durations.json`` beside them).
@@ -82,6 +92,11 @@ def reproduce(
         quick: Shortened runs (for tests); claims are still evaluated.
         jobs: Worker processes (default: one per core).
         report: Where progress lines go (default: standard error).
+        beyond: Also run the studies beyond the source report (maps, identification, ...)
+            and evaluate their claims.
+        monte_carlo: Number of drawn plants of the claims Monte Carlo (0: none); it runs
+            after the studies, resumably, in ``OUT/monte_carlo/``, and adds its section
+            (:mod:`~puma_control.report.monte_carlo_section`).
 
     Raises:
         ReportError: The output folder is a file, not writable, holds other content, or
@@ -91,9 +106,11 @@ def reproduce(
     from puma_control import __version__
 
     check_jobs(jobs)
+    if isinstance(monte_carlo, bool) or not isinstance(monte_carlo, int) or monte_carlo < 0:
+        raise InvalidInputError(f"monte_carlo is a number of plants >= 0, got {monte_carlo!r}")
     started = time.perf_counter()
     out = prepare_output_folder(out_dir)
-    names = study_names()
+    names = study_names(beyond=True) if beyond else study_names()
     with FolderLock(out):
         previous = read_durations(out)
         clear_previous_reproduction(out)
@@ -102,8 +119,11 @@ def reproduce(
         outcomes = run.outcomes
         record_durations(out, {**previous, **{o.name: o.wall_time for o in outcomes if o.error is None}})
         metrics = Metrics({o.name: o.metrics for o in outcomes if o.error is None and o.metrics is not None})
-        claims = evaluate_claims(all_claims(), metrics)
+        claims = evaluate_claims(all_claims(studies(beyond=True)) if beyond else all_claims(), metrics)
         tables = report_tables(metrics)
+        if monte_carlo and not run.interrupted:
+            table = run_claims_monte_carlo(monte_carlo, out / MONTE_CARLO_FOLDER, jobs=jobs, progress=report is None)
+            tables.append(monte_carlo_table(table))
         wall_time = time.perf_counter() - started
         passed = sum(c.status == "pass" for c in claims)
         preamble = [
