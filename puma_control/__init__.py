@@ -13,6 +13,7 @@ from importlib.metadata import PackageNotFoundError, version
 from puma_control.errors import PumaControlError
 from puma_control.model import PinocchioModel, RobotModel
 from puma_control.robots import load_example_robot, load_puma, puma_configuration
+from puma_control.simulation.native import native_available, native_status
 
 try:
     __version__ = version("puma-control")
@@ -25,6 +26,8 @@ __all__ = [
     "RobotModel",
     "__version__",
     "load_example_robot",
+    "native_available",
+    "native_status",
     "load_puma",
     "puma_configuration",
 ]

@@ -30,8 +30,10 @@ def _format_model(model) -> str:
 def _cmd_info(args: argparse.Namespace) -> int:
     from puma_control import __version__
     from puma_control.robots import load_puma, urdf_directory
+    from puma_control.simulation.native import native_status
 
     print(f"puma-control {__version__}; URDF files in {urdf_directory()}")
+    print(native_status())
     for variant in ("true", "planar"):
         for wrist in ("locked", "free"):
             print(_format_model(load_puma(variant, wrist)))

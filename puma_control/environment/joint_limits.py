@@ -122,6 +122,17 @@ class JointLimits:
         values = q[self._q_index]
         return np.maximum(values - self.upper, 0.0) + np.minimum(values - self.lower, 0.0)
 
+    def position_bounds(self, nq: int) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper position limits of every coordinate, ``-inf``/``+inf`` where a
+        coordinate has none, each of shape (nq,) (what a compiled loop checks).
+
+        Args:
+            nq: Size of q.
+        """
+        lower, upper = np.full(nq, -np.inf), np.full(nq, np.inf)
+        lower[self._q_index], upper[self._q_index] = self.lower, self.upper
+        return lower, upper
+
     def outside(self, q: np.ndarray) -> list[str]:
         """Names of the joints outside their limits at ``q``.
 

@@ -23,7 +23,10 @@ from puma_control.environment.joint_limits import JointLimits
 from puma_control.errors import InvalidInputError, JointLimitError, SimulationFailedError
 from puma_control.model.configuration import integrate
 from puma_control.model.protocol import RobotModel, frame_pose_and_jacobian, without_input_checks
+from puma_control.simulation.control_step import control_torques
 from puma_control.simulation.integrators import INTEGRATORS, JOINT_STEPPERS
+from puma_control.simulation.native import simulator_twin
+from puma_control.simulation.native_loop import run_native_loop
 from puma_control.simulation.plant_effects import PlantEffects
 from puma_control.simulation.progress import ProgressCallback, current_progress
 from puma_control.simulation.recorder import Recorder
@@ -58,6 +61,10 @@ class Simulator:
             recorded in ``metadata["joint_limits"]``), ``"error"``, ``"spring"`` (end stops),
             a :class:`JointLimits`, or ``None`` (not checked). A start outside the limits is an
             error unless the :class:`JointLimits` allows it.
+        native: Use the compiled plant step (:mod:`puma_control.simulation.native`) where it
+            applies (no environment, friction or end stops; revolute and prismatic joints):
+            ``None`` (default) if it is installed, ``False`` never (the Python step, the
+            reference), ``True`` always (an error where it does not apply).
     """
 
     def __init__(
@@ -72,6 +79,7 @@ class Simulator:
         effects: PlantEffects | None = None,
         max_joint_speed: float = 1e3,
         joint_limits: JointLimits | str | None = "warn",
+        native: bool | None = None,
     ) -> None:
         if not (callable(getattr(controller, "update", None)) and callable(getattr(controller, "reset", None))):
             raise InvalidInputError(
@@ -100,8 +108,14 @@ class Simulator:
             self.joint_limits if self.joint_limits is not None and self.joint_limits.mode == "spring" else None
         )
         self._tau = np.zeros(plant.nv)
+        self._native = simulator_twin(self, native)
         self._chart_origin: np.ndarray | None = None
         self._at_step_start: tuple = (None, None, None, None)  # (y, J, f_ext, env rate) at t_k
+
+    @property
+    def uses_native_step(self) -> bool:
+        """Whether :meth:`run` integrates with the compiled plant step."""
+        return self._native is not None
 
     @property
     def control_period(self) -> float:
@@ -192,6 +206,9 @@ class Simulator:
         if limits is not None:
             limits.check_start(q0)
             limits.reset()
+        prepare = getattr(self.controller, "prepare", None)
+        if callable(prepare):  # the control instants, as the loop computes them: t0 + k dt
+            prepare(t0 + np.arange(0, steps + 1, self.control_steps) * self.dt)
         environment = self.environment if self.environment else None
         step = INTEGRATORS[self.integrator]
         joint_step = JOINT_STEPPERS[self.integrator](n, self.dt)
@@ -205,20 +222,22 @@ class Simulator:
         start = np.zeros(n) if self._chart_origin is not None else q0
         y = np.concatenate((start, v0, self.environment.initial_state()))
         coordinates, v = y[:n], y[n : 2 * n]
-        limit = self.effects.torque_limit
-        telemetry = getattr(self.controller, "telemetry", None)
         speed_squared = self.max_joint_speed**2
         no_contact = np.zeros(3)
         started = time.perf_counter()
         progress = progress if progress is not None else current_progress()
         report_every = max(1, steps // 100) if progress is not None else steps + 1
-        delay, update = self.effects.control_delay, self.controller.update
+        delay = self.effects.control_delay
         plain = self.effects.friction is None and self._stops is None and self._chart_origin is None
         joint_dynamics = self._plant.forward_dynamics if plain else self._joint_dynamics
 
         t = t0
+        clock = [t0]
         try:
-            for k in range(steps + 1):
+            if self._native is not None:
+                recorder.q[0], recorder.v[0] = q0, v0
+                run_native_loop(self, self._native, recorder, steps, t0, progress, clock)
+            for k in range(steps + 1 if self._native is None else 0):
                 t = t0 + k * self.dt
                 q = self._configuration(coordinates)
                 recorder.q[k] = q
@@ -239,24 +258,7 @@ class Simulator:
                     if delay:
                         delayed.append(measurement)
                         measurement = delayed[0]
-                    if k == 0:
-                        self.controller.reset(t, measurement)
-                    tau_command = update(t, measurement)
-                    if type(tau_command) is not np.ndarray or tau_command.dtype != np.float64:
-                        tau_command = np.asarray(tau_command, dtype=np.float64)
-                    if tau_command.shape != (n,):
-                        raise InvalidInputError(
-                            f"{type(self.controller).__name__}.update returned shape {tau_command.shape}, expected ({n},)"
-                        )
-                    if not math.isfinite(tau_command.dot(tau_command)) and not np.isfinite(tau_command).all():
-                        raise diverged_error(
-                            self,
-                            f"the controller returned a non-finite torque {tau_command} at t = {t:.6g} s",
-                            t,
-                            recorder,
-                        )
-                    self._tau = tau_command if limit is None else np.clip(tau_command, -limit, limit)
-                    recorder.control(k, self._tau, tau_command, telemetry() if telemetry is not None else {})
+                    self._tau = control_torques(self, k, t, measurement, recorder)
                 recorder.rows = k + 1
                 if progress is not None and (k % report_every == 0 or k == steps):
                     progress(k * self.dt, duration)
@@ -291,8 +293,8 @@ class Simulator:
         except SimulationFailedError:
             raise
         except Exception as exc:  # the controller, the environment or the plant raised
-            raise failed_error(self, exc, t, recorder) from exc
+            raise failed_error(self, exc, t if self._native is None else clock[0], recorder) from exc
         except KeyboardInterrupt as exc:  # Ctrl-C: stop, keeping the rows finished before
-            raise interrupted_error(self, t, recorder) from exc
+            raise interrupted_error(self, t if self._native is None else clock[0], recorder) from exc
         wall_time = time.perf_counter() - started
         return recorder.result(run_metadata(self, "completed", wall_time), None if environment else self._plant)

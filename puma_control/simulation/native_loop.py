@@ -1,0 +1,107 @@
+"""The simulator's loop for a plant without environment, friction or end stops whose plant
+step is compiled (:mod:`puma_control.simulation.native`).
+
+It is the loop of :meth:`~puma_control.simulation.Simulator.run` with the integration step,
+the divergence check and the joint-limit check done in one call that writes the next row of
+the recorder in place; the controller (any object with ``reset`` and ``update``, in Python),
+the measurement, the torque checks, the zero-order hold and the recording are the same, so
+the two loops give the same rows (``tests/test_native_step.py``).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from puma_control.controllers.base import Measurement
+from puma_control.errors import JointLimitError
+from puma_control.simulation.control_step import control_torques
+from puma_control.simulation.recorder import Recorder
+from puma_control.simulation.run_record import diverged_error, partial_result, sensed_measurement
+
+if TYPE_CHECKING:
+    from puma_control.simulation.simulator import Simulator
+
+_DIVERGED, _OUTSIDE_LIMITS = 1, 2
+"""Status codes of the compiled step (0: the new state is fine)."""
+
+
+def run_native_loop(
+    simulator: Simulator, native: Any, recorder: Recorder, steps: int, t0: float, progress: Any, clock: list[float]
+) -> None:
+    """Fill ``recorder`` with the rows of a run from its row 0 (the start state).
+
+    Args:
+        simulator: The simulator (controller, effects, limits, step and periods).
+        native: The plant's compiled twin (:func:`~puma_control.simulation.native.native_plant`).
+        recorder: The run's rows; row 0 holds ``q0`` and ``v0``.
+        steps: Integration steps (the run has ``steps + 1`` rows).
+        t0: Time of row 0, in [s].
+        progress: ``progress(done, duration)`` callback [s], or None.
+        clock: One-element list that holds the time of the row being computed, in [s], for
+            the caller's error messages.
+
+    Raises:
+        SimulationDivergedError: NaN, inf or a joint faster than the simulator's limit.
+        JointLimitError: A joint left its limits in ``"error"`` mode.
+        InvalidInputError: The controller returned a torque of the wrong shape.
+    """
+    n, dt, control_steps = simulator.plant.nv, simulator.dt, simulator.control_steps
+    effects, limits = simulator.effects, simulator.joint_limits
+    lower, upper = limits.position_bounds(n) if limits is not None else (np.full(n, -np.inf), np.full(n, np.inf))
+    native.configure(simulator.integrator, dt, simulator.max_joint_speed, lower, upper)
+    step = native.step
+    noise, delay = effects.noise, effects.control_delay
+    rng = np.random.default_rng(noise.seed) if noise is not None else None
+    delayed: deque[Measurement] = deque(maxlen=delay + 1)
+    qs, vs = recorder.q, recorder.v
+    duration = steps * dt
+    report_every = max(1, steps // 100) if progress is not None else steps + 1
+    tau = np.zeros(n)
+    until_control = 0
+    for k in range(steps + 1):
+        t = t0 + k * dt
+        clock[0] = t
+        if until_control == 0:
+            until_control = control_steps
+            q, v = qs[k], vs[k]
+            measurement = (
+                Measurement(t, q.copy(), v.copy()) if noise is None else sensed_measurement(t, q, v, None, noise, rng)
+            )
+            if delay:
+                delayed.append(measurement)
+                measurement = delayed[0]
+            tau = control_torques(simulator, k, t, measurement, recorder)
+        until_control -= 1
+        recorder.rows = k + 1
+        if progress is not None and (k % report_every == 0 or k == steps):
+            progress(k * dt, duration)
+        if k == steps:
+            break
+        status = step(qs, vs, k, tau)
+        if status:
+            _after_step(simulator, status, t + dt, qs[k + 1], vs[k + 1], recorder)
+
+
+def _after_step(simulator: Simulator, status: int, t: float, q: np.ndarray, v: np.ndarray, recorder: Recorder) -> None:
+    """Raise for a diverged step; record (and in ``"error"`` mode raise for) a limit excursion."""
+    if status == _DIVERGED:
+        raise diverged_error(
+            simulator,
+            f"simulation diverged at t = {t:.6g} s: q = {q}, v = {v} (non-finite or a joint speed above "
+            f"{simulator.max_joint_speed:g} rad/s); lower the gains or the step",
+            t,
+            recorder,
+        )
+    limits = simulator.joint_limits
+    if status == _OUTSIDE_LIMITS and limits is not None:
+        outside = limits.check(t, q)
+        if outside is not None and limits.mode == "error":
+            raise JointLimitError(
+                f"a joint left its position limits at {outside}; choose joint_limits='warn' or 'spring' "
+                "to go on, or keep the motion inside the limits",
+                time=t,
+                result=partial_result(simulator, recorder, "left joint limits", t),
+            )

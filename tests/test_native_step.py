@@ -1,0 +1,173 @@
+"""The compiled plant step gives the Python step's numbers, and the simulator falls back to
+Python cleanly where the compiled step does not apply or is not installed."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from puma_control import load_example_robot, load_puma
+from puma_control.controllers import ComputedTorque
+from puma_control.environment import SpringWall
+from puma_control.errors import InvalidInputError, JointLimitError, SimulationDivergedError
+from puma_control.simulation import Simulator, native
+from puma_control.simulation.integrators import JOINT_STEPPERS
+from puma_control.simulation.plant_effects import JointFriction, MeasurementNoise, PlantEffects
+from puma_control.trajectories import MinimumJerk
+
+SAME_NUMBERS = 1e-12
+"""Relative (and absolute, near zero) tolerance of "the same numbers": round-off only."""
+
+needs_native = pytest.mark.skipif(not native.native_available(), reason=native.native_status())
+
+
+def _robots():
+    fingers = {"panda_finger_joint1": 0.0, "panda_finger_joint2": 0.0}
+    return {
+        "puma 3-DOF": load_puma("true"),
+        "puma 6-DOF": load_puma("true", wrist="free"),
+        "panda 7-DOF": load_example_robot("panda", locked_joints=fingers),
+    }
+
+
+ROBOTS = _robots()
+
+
+def _close(actual, expected, what):
+    np.testing.assert_allclose(actual, expected, rtol=SAME_NUMBERS, atol=SAME_NUMBERS, err_msg=what)
+
+
+@needs_native
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_compiled_dynamics_equal_pinocchio_on_seeded_states(name):
+    model = ROBOTS[name]
+    twin, pin_model = native.native_plant(model), model.pinocchio_model
+    data = pin_model.createData()
+    rng = np.random.default_rng(12)
+    for _ in range(50):
+        q, v, tau = rng.uniform(-2.0, 2.0, (3, model.nv))
+        _close(twin.aba(q, v, tau), pin.aba(pin_model, data, q, v, tau), f"{name} ABA")
+        _close(twin.rnea(q, v, tau), pin.rnea(pin_model, data, q, v, tau), f"{name} RNEA")
+
+
+@needs_native
+@pytest.mark.parametrize("integrator", sorted(JOINT_STEPPERS))
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_compiled_step_equals_the_python_step_on_seeded_states(name, integrator):
+    model = ROBOTS[name]
+    twin, pin_model = native.native_plant(model), model.pinocchio_model
+    data = pin_model.createData()
+    dt = 1e-3
+    twin.configure(integrator, dt, 1e12, np.full(model.nv, -np.inf), np.full(model.nv, np.inf))
+    python_step = JOINT_STEPPERS[integrator](model.nv, dt)
+    rng = np.random.default_rng(7)
+    for _ in range(50):
+        q, v, tau = rng.uniform(-2.0, 2.0, (3, model.nv))
+        qs, vs = np.zeros((2, model.nv)), np.zeros((2, model.nv))
+        qs[0], vs[0] = q, v
+        assert twin.step(qs, vs, 0, 50.0 * tau) == 0
+        q_next, v_next = python_step(lambda q_, v_, t_: pin.aba(pin_model, data, q_, v_, t_), q, v, 50.0 * tau)
+        _close(qs[1], q_next, f"{name} {integrator} q")
+        _close(vs[1], v_next, f"{name} {integrator} v")
+
+
+def _pair(plant, make_controller, **options):
+    """The same run with the Python step and with the compiled one."""
+    runs = []
+    for use_native in (False, True):
+        simulator = Simulator(plant, make_controller(), native=use_native, **options)
+        assert simulator.uses_native_step is use_native
+        runs.append(simulator)
+    return runs
+
+
+def _assert_same_runs(python_result, native_result, what):
+    for key, value in python_result.to_dict().items():
+        if key == "metadata":
+            continue
+        _close(native_result.to_dict()[key], value, f"{what}: {key}")
+    for key in ("status", "joint_limits", "effects"):
+        assert native_result.metadata[key] == python_result.metadata[key], key
+
+
+@needs_native
+@pytest.mark.parametrize("integrator", sorted(JOINT_STEPPERS))
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_closed_loop_runs_are_the_same_with_either_step(name, integrator):
+    plant = ROBOTS[name]
+    q0 = 0.5 * (np.asarray(plant.lower_position_limit) + np.asarray(plant.upper_position_limit))
+    reference = MinimumJerk(q0, q0 + 0.2, 0.2)
+    effects = PlantEffects(
+        torque_limit=np.full(plant.nv, 40.0), noise=MeasurementNoise(1e-4, 1e-3, seed=5), control_delay=1
+    )
+    for options in ({}, {"control_period": 2e-3, "effects": effects}):
+        python, compiled = _pair(
+            plant, lambda: ComputedTorque(plant, reference), integrator=integrator, joint_limits="warn", **options
+        )
+        _assert_same_runs(python.run(0.3, q0), compiled.run(0.3, q0), f"{name} {integrator} {options}")
+
+
+class _JointPD:
+    """A user's own controller, written against the documented protocol only."""
+
+    def __init__(self, q_goal):
+        self.q_goal = q_goal
+
+    def reset(self, t0, measurement):
+        pass
+
+    def update(self, t, measurement):
+        return 400.0 * (self.q_goal - measurement.q) - 40.0 * measurement.v
+
+
+@needs_native
+def test_a_users_own_controller_runs_unchanged_on_the_compiled_step():
+    plant = ROBOTS["puma 3-DOF"]
+    q0 = plant.named_configurations["qn"]
+    python, compiled = _pair(plant, lambda: _JointPD(q0 + 0.2))
+    _assert_same_runs(python.run(0.5, q0), compiled.run(0.5, q0), "JointPD")
+
+
+@needs_native
+def test_divergence_and_joint_limit_errors_are_the_same_with_either_step():
+    plant = ROBOTS["puma 3-DOF"]
+    q0 = plant.named_configurations["qn"]
+    errors = []
+    for simulator in _pair(plant, lambda: _JointPD(q0 + 50.0), max_joint_speed=20.0, joint_limits=None):
+        with pytest.raises(SimulationDivergedError) as caught:
+            simulator.run(1.0, q0)
+        errors.append(caught.value)
+    assert errors[0].time == errors[1].time
+    _assert_same_runs(errors[0].result, errors[1].result, "diverged")
+    errors = []
+    for simulator in _pair(plant, lambda: _JointPD(q0 + np.array([0.0, 0.0, 4.0])), joint_limits="error"):
+        with pytest.raises(JointLimitError) as caught:
+            simulator.run(2.0, q0)
+        errors.append(caught.value)
+    assert errors[0].time == errors[1].time and str(errors[0]) == str(errors[1])
+    warned = [s.run(2.0, q0) for s in _pair(plant, lambda: _JointPD(q0 + np.array([0.0, 0.0, 4.0])))]
+    assert warned[0].metadata["joint_limits"]["violations"]
+    _assert_same_runs(warned[0], warned[1], "joint limits warn")
+
+
+def test_the_python_step_is_used_where_the_compiled_one_does_not_apply():
+    plant = ROBOTS["puma 3-DOF"]
+    q0 = plant.named_configurations["qn"]
+    friction = PlantEffects(friction=JointFriction(np.full(3, 0.5), np.full(3, 1.0), np.full(3, -1.0)))
+    wall = [SpringWall(plant.frame_position(q0) + [0.05, 0.0, 0.0], [-1.0, 0.0, 0.0])]
+    for options in ({"effects": friction}, {"environment": wall}, {"joint_limits": "spring"}):
+        assert not Simulator(plant, _JointPD(q0), **options).uses_native_step
+        with pytest.raises(InvalidInputError, match="compiled plant step does not apply"):
+            Simulator(plant, _JointPD(q0), native=True, **options)
+
+
+def test_the_status_line_names_the_active_step(monkeypatch):
+    monkeypatch.setenv("PUMA_CONTROL_NATIVE", "0")
+    assert not native.native_available()
+    assert native.native_status() == "plant step: pure Python (PUMA_CONTROL_NATIVE=0)"
+    plant = ROBOTS["puma 3-DOF"]
+    assert not Simulator(plant, _JointPD(plant.neutral())).uses_native_step
+    monkeypatch.setattr(native, "_native", None)
+    assert native.native_status().startswith("plant step: pure Python (the compiled extension is not installed")
+    assert native.native_plant(plant) is None
