@@ -22,6 +22,10 @@ Writing one takes a few lines::
 An optional ``telemetry()`` returns a dict of arrays (same keys and shapes every call) that
 the simulator records after each ``update``; an optional ``describe()`` returns the settings
 (gains, model name) as plain values for the result's metadata.
+An optional ``prepare(times)`` receives, before ``reset``, the instants in [s] at which the
+simulator will call ``update`` (shape (m,)), so that what depends on time alone (the
+reference) can be computed once, in one vectorised pass
+(:mod:`puma_control.controllers.reference_samples`).
 """
 
 from __future__ import annotations

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from puma_control.controllers.base import Measurement, elapsed, joint_reference
+from puma_control.controllers.reference_samples import ReferenceSamples, reference_samples
 from puma_control.model.configuration import tracking_error
 from puma_control.model.protocol import RobotModel, without_input_checks
 from puma_control.trajectories import Trajectory, TrajectoryPoint
@@ -39,9 +40,20 @@ class JointSpaceController:
         self.reference = joint_reference(reference, model)
         self._dynamics = without_input_checks(model)  # the update checks q and v once
         self._nq, self._nv = model.nq, model.nv  # read once: the update runs every step
+        self._samples: ReferenceSamples | None = None
         self._t_prev: float | None = None
         self._desired = np.zeros(model.nv)
         self._error = np.zeros(model.nv)
+
+    def prepare(self, times: np.ndarray) -> None:
+        """Sample the reference at the coming run's control instants, in one pass (the
+        simulator calls this before :meth:`reset`; see
+        :mod:`puma_control.controllers.reference_samples`).
+
+        Args:
+            times: The control instants, in [s], shape (m,).
+        """
+        self._samples = reference_samples(self.reference, times)
 
     def reset(self, t0: float, measurement: Measurement) -> None:
         """Start (or restart) at ``t0``.
@@ -57,7 +69,7 @@ class JointSpaceController:
         the telemetry)."""
         q = as_vector(measurement.q, self._nq, "measurement.q")
         v = as_vector(measurement.v, self._nv, "measurement.v")
-        desired = self.reference.evaluate(t)
+        desired = self.reference.evaluate(t) if self._samples is None else self._samples.at(t)
         if self._nq == self._nv:
             error = q - desired.position
         else:  # wrapped for continuous joints
