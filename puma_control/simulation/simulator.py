@@ -61,10 +61,9 @@ class Simulator:
             recorded in ``metadata["joint_limits"]``), ``"error"``, ``"spring"`` (end stops),
             a :class:`JointLimits`, or ``None`` (not checked). A start outside the limits is an
             error unless the :class:`JointLimits` allows it.
-        native: Use the compiled plant step (:mod:`puma_control.simulation.native`) where it
-            applies (no environment, friction or end stops; revolute and prismatic joints):
-            ``None`` (default) if it is installed, ``False`` never (the Python step, the
-            reference), ``True`` always (an error where it does not apply).
+        native: Use the compiled plant step where it applies (see
+            :mod:`puma_control.simulation.native`): ``None`` (default) if installed, ``False``
+            never (the Python step, the reference), ``True`` always (else an error).
     """
 
     def __init__(
