@@ -537,7 +537,7 @@ def test_applied_wrench_follows_its_profile_and_is_not_a_contact():
 @pytest.mark.parametrize(
     ("build", "match"),
     [
-        (lambda: AppliedWrench([1.0, 2.0, 3.0], frame="tool"), "frame must be one of"),
+        (lambda: AppliedWrench([1.0, 2.0, 3.0], frame="tool"), "frame is .tool.; use one of"),
         (lambda: AppliedWrench(150.0), "profile_or_constant must give shape"),
         (lambda: AppliedWrench([1.0, 2.0, 3.0, 4.0]), "profile_or_constant must give shape"),
         (lambda: AppliedWrench(Ramp(0.0, 1.0, 0.0, 5.0)), "got a number"),

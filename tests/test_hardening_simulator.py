@@ -118,6 +118,30 @@ def raising_disturbance(t):
     return np.zeros(3)
 
 
+def wall(**options):
+    """An action that builds a PenaltyWall 5 cm beside the PUMA's start with ``options`` changed."""
+
+    def action(tmp_path):
+        from puma_control.environment import PenaltyWall
+
+        arguments = {"point": [0.5, 0.0, 0.5], "normal": [-1.0, 0.0, 0.0], "ee_mass": 13.42, **options}
+        return PenaltyWall(**{k: v for k, v in arguments.items() if v is not None})
+
+    return action
+
+
+def two_walls_of_one_name(tmp_path):
+    from puma_control.environment import Environment, PenaltyWall
+
+    return Environment(
+        [PenaltyWall([0.5, 0, 0.5], [-1, 0, 0], ee_mass=1.0), PenaltyWall([0, 0.5, 0.5], [0, -1, 0], ee_mass=1.0)]
+    )
+
+
+def start_outside_the_limits(tmp_path):
+    return Simulator(puma(), controller(), dt=DT, joint_limits="error").run(0.01, [10.0, 0.0, 0.0])
+
+
 CASES = [
     Case(
         "dt = 0", simulator(dt=0.0), InvalidInputError, "dt must be finite and > 0", remedy="pass a finite number > 0"
@@ -371,6 +395,84 @@ CASES = [
         "ZeroDivisionError: gain schedule divided by zero",
         partial(10, "failed"),
         remedy="fix what raised it",
+    ),
+    Case(
+        "wall without damping or ee_mass",
+        wall(ee_mass=None),
+        InvalidInputError,
+        "PenaltyWall needs its damping",
+        remedy="pass ee_mass=puma_control.controllers.gains.apparent_mass(model, q0, normal), or",
+    ),
+    Case(
+        "wall with a zero normal",
+        wall(normal=[0.0, 0.0, 0.0]),
+        InvalidInputError,
+        "normal must be a non-zero vector",
+        remedy="give the direction pointing toward the robot",
+    ),
+    Case(
+        "wall with a NaN point",
+        wall(point=[0.5, np.nan, 0.5]),
+        InvalidInputError,
+        "point contains NaN or inf",
+        remedy="pass finite values",
+    ),
+    Case(
+        "wall with a negative stiffness",
+        wall(stiffness=-1e4),
+        InvalidInputError,
+        "stiffness must be finite and > 0",
+        remedy="pass a finite number > 0",
+    ),
+    Case(
+        "wall with a negative damping",
+        wall(damping=-5.0),
+        InvalidInputError,
+        "damping must be finite and >= 0",
+        remedy="pass a finite number >= 0",
+    ),
+    Case(
+        "wall named with a dot",
+        wall(name="walls.left"),
+        InvalidInputError,
+        "name must be a non-empty string without '.'",
+        remedy="pass a name such as 'wall'",
+    ),
+    Case(
+        "two environment elements of one name",
+        two_walls_of_one_name,
+        InvalidInputError,
+        "names must be unique",
+        remedy="rename one (name=...)",
+    ),
+    Case(
+        "applied wrench in an unknown frame",
+        lambda p: AppliedWrench([1.0, 0.0, 0.0], frame="tool"),
+        InvalidInputError,
+        "frame is 'tool'",
+        remedy="use one of ('world', 'ee')",
+    ),
+    Case(
+        "applied wrench profile returning 4 numbers mid-run",
+        run(sim={"environment": [AppliedWrench(lambda t: np.zeros(4) if t > 0.0105 else np.zeros(3), name="push")]}),
+        SimulationFailedError,
+        "the wrench profile must return a force (3,) or a wrench (6,)",
+        partial(11, "failed"),
+        remedy="fix what raised it",
+    ),
+    Case(
+        "unknown joint-limit mode",
+        simulator(joint_limits="clamp"),
+        InvalidInputError,
+        "joint-limit mode is 'clamp'",
+        remedy="use one of ('error', 'warn', 'spring')",
+    ),
+    Case(
+        "start outside the joint limits",
+        start_outside_the_limits,
+        InvalidInputError,
+        "q0 is outside the joint limits",
+        remedy="start inside them, or pass joint_limits=JointLimits(plant, allow_start_outside=True) to",
     ),
     Case(
         "Ctrl-C (KeyboardInterrupt) in the controller mid-run",

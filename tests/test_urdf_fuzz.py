@@ -1,6 +1,7 @@
 """A seeded fuzz of the URDF loader: mutations of the shipped PUMA 560 file each either load
-into a model with a finite, positive-definite mass matrix, or raise the package's error. No
-other exception, crash or hang (each load runs under a guard).
+into a model with a finite, positive-definite mass matrix, or raise the package's error, whose
+message ends with what to do (the catalogue's convention). No other exception, crash or hang
+(each load runs under a guard).
 
 Run ``python tests/test_urdf_fuzz.py`` for the outcome counts of the fuzz.
 """
@@ -97,6 +98,9 @@ def load_outcome(path: Path, *, strict_inertia: bool) -> str:
             warnings.simplefilter("ignore")
             model = PinocchioModel.from_urdf(path, strict_inertia=strict_inertia)
     except PumaControlError as exc:
+        from test_hardening_catalogue import REMEDY_VERBS
+
+        assert exc.remedy.split(" ", 1)[0] in REMEDY_VERBS, f"no what-to-do in: {exc}"
         return type(exc).__name__
     mass = model.mass_matrix(np.zeros(model.nq))
     assert np.isfinite(mass).all() and np.linalg.eigvalsh(mass).min() > 0, path.read_bytes()

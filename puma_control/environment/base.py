@@ -93,7 +93,7 @@ class Environment:
         self.elements = tuple(elements)
         names = [element.name for element in self.elements]
         if len(set(names)) != len(names):
-            raise InvalidInputError(f"environment element names must be unique, got {names}")
+            raise InvalidInputError(f"environment element names must be unique, got {names}; rename one (name=...)")
         sizes = [int(element.state_size) for element in self.elements]
         bounds = np.cumsum([0, *sizes])
         self._slices = [slice(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:], strict=False)]

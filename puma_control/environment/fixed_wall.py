@@ -61,8 +61,8 @@ class PenaltyWall(SurfaceProperties):
         if damping is None and ee_mass is None:
             raise InvalidInputError(
                 "PenaltyWall needs its damping [N s/m] or the end-effector's apparent mass along the normal, "
-                "ee_mass [kg] (for example puma_control.controllers.gains.apparent_mass(model, q0, normal)), "
-                "for a critically damped contact"
+                "ee_mass [kg], for a critically damped contact; pass ee_mass="
+                "puma_control.controllers.gains.apparent_mass(model, q0, normal), or damping=..."
             )
         c = critical_damping(k, as_positive_scalar(ee_mass, "ee_mass")) if damping is None else damping
         self.surface = PenaltyContact(point, normal, k, c)

@@ -93,7 +93,7 @@ class JointLimits:
         allow_start_outside: bool = False,
     ) -> None:
         if mode not in LIMIT_MODES:
-            raise InvalidInputError(f"joint-limit mode must be one of {LIMIT_MODES}, got {mode!r}")
+            raise InvalidInputError(f"joint-limit mode is {mode!r}; use one of {LIMIT_MODES}")
         self.mode = mode
         self.allow_start_outside = bool(allow_start_outside)
         self.names, self._q_index, self._v_index, self.lower, self.upper = limited_joints(model)
@@ -162,7 +162,7 @@ class JointLimits:
         ]
         if bad:
             raise InvalidInputError(
-                "q0 is outside the joint limits: " + "; ".join(bad) + ". Start inside them, or pass "
+                "q0 is outside the joint limits: " + ", ".join(bad) + "; start inside them, or pass "
                 "joint_limits=JointLimits(plant, allow_start_outside=True) to the simulator"
             )
 

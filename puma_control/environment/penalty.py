@@ -168,7 +168,9 @@ def unit_normal(normal: object) -> np.ndarray:
     n = as_vector(normal, 3, "normal")
     length = float(np.linalg.norm(n))
     if length < 1e-12:
-        raise InvalidInputError(f"normal must be a non-zero vector pointing toward the robot, got {n}")
+        raise InvalidInputError(
+            f"normal must be a non-zero vector, got {n}; give the direction pointing toward the robot"
+        )
     n = n / length
     n.flags.writeable = False
     return n
@@ -182,7 +184,9 @@ def check_name(name: object) -> str:
         name: The candidate name.
     """
     if not isinstance(name, str) or not name or "." in name:
-        raise InvalidInputError(f"name must be a non-empty string without '.', got {name!r}")
+        raise InvalidInputError(
+            f"name must be a non-empty string without '.', got {name!r}; pass a name such as 'wall'"
+        )
     return name
 
 

@@ -60,7 +60,7 @@ class AppliedWrench:
         contact: bool = False,
     ) -> None:
         if frame not in FRAMES:
-            raise InvalidInputError(f"frame must be one of {FRAMES}, got {frame!r}")
+            raise InvalidInputError(f"frame is {frame!r}; use one of {FRAMES}")
         self.frame = frame
         self.name = check_name(name)
         self.contact = bool(contact)
@@ -91,7 +91,7 @@ class AppliedWrench:
         else:
             raise InvalidInputError(
                 f"{self.name}: the wrench profile must return a force (3,) or a wrench (6,), "
-                f"got shape {value.shape} at t={t}"
+                f"got shape {value.shape} at t={t}; return 3 or 6 numbers"
             )
         if self.frame == "ee":
             rotation = ee.rotation

@@ -132,7 +132,10 @@ def check_mass_matrix(model, source: object) -> None:  # model: pinocchio.Model
     mass = pin.crba(model, data, pin.neutral(model))
     mass = np.triu(mass) + np.triu(mass, 1).T
     if not np.isfinite(mass).all():
-        raise URDFError(f"{source}: the mass matrix at the neutral configuration is not finite")
+        raise URDFError(
+            f"{source}: the mass matrix at the neutral configuration is not finite; "
+            "correct the masses, inertias and origins (a value overflows)"
+        )
     values, vectors = np.linalg.eigh(mass)
     if values[0] <= SINGULAR_MASS_MATRIX:
         joint = int(np.argmax(np.abs(vectors[:, 0])))
