@@ -3,6 +3,7 @@ sub-package rules of tools/import_graph.py (controllers see robots only through 
 
 from __future__ import annotations
 
+import importlib
 import importlib.util
 from pathlib import Path
 
@@ -56,3 +57,44 @@ def test_the_checker_flags_a_module_over_the_line_limit(tmp_path):
 def test_no_module_is_over_300_lines():
     assert import_graph.MAX_MODULE_LINES == 300
     assert import_graph.oversized(import_graph.module_lengths()) == []
+
+
+# Where users import from, before the modules over 300 lines were split by concept.
+PUBLIC_PATHS = {
+    "puma_control": ("load_puma", "PinocchioModel", "RobotModel"),
+    "puma_control.model.pinocchio_model": ("PinocchioModel",),
+    "puma_control.model.protocol": (
+        "RobotModel",
+        "FrameDynamicsTerms",
+        "frame_dynamics_terms",
+        "frame_pose_and_jacobian",
+        "without_input_checks",
+    ),
+    "puma_control.controllers": ("SlidingAdaptive", "slotine_li_regressor", "HybridForceMotion"),
+    "puma_control.controllers.sliding_adaptive": ("SlidingAdaptive", "slotine_li_regressor", "REGRESSOR_METHODS"),
+    "puma_control.analysis": ("step_response", "StepResponseMetrics", "tracking_errors"),
+    "puma_control.analysis.metrics": ("step_response", "StepResponseMetrics", "rms", "steady_state_error"),
+    "puma_control.trajectories.profiles": ("Constant", "Profile", "ProfileLike", "Ramp", "Step", "Steps", "as_profile"),
+    "puma_control.environment": ("PenaltyWall", "PenaltyContact", "SpringWall", "Steps"),
+    "puma_control.sweeps": ("Grid", "RandomDesign", "Uniform", "LogUniform", "IntegerRange", "Choice", "Point"),
+    "puma_control.report.arm_table": ("STUDIES", "arm_table", "markdown_table", "impedance_hold", "hybrid_force"),
+}
+
+
+def test_split_modules_keep_their_public_import_paths():
+    missing = [
+        f"{module}.{name}"
+        for module, names in PUBLIC_PATHS.items()
+        for name in names
+        if not hasattr(importlib.import_module(module), name)
+    ]
+    assert missing == []
+
+
+def test_a_derived_pinocchio_model_keeps_its_class():
+    from puma_control import PinocchioModel, load_puma
+
+    model = load_puma()
+    for derived in (model.with_payload(1.0), model.perturbed(0.1, seed=0), model.without_input_checks()):
+        assert type(derived) is PinocchioModel
+        assert derived.frame_names == model.frame_names
