@@ -16,12 +16,15 @@ not part of CI.
 from __future__ import annotations
 
 import argparse
+import ast
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import tomllib
@@ -29,6 +32,7 @@ import tomllib
 ROOT = Path(__file__).resolve().parents[1]
 COPIED = ("puma_control", "tests", "urdf", "pyproject.toml", "README.md", "notebooks", "benchmarks")
 KILLED = {"killed", "timeout", "segfault", "suspicious"}
+SURVIVED = {"survived", "no tests"}  # a mutant no selected test reaches is not killed either
 
 
 def _copy_repository(target: Path) -> None:
@@ -44,21 +48,89 @@ def _copy_repository(target: Path) -> None:
         raise SystemExit("pyproject.toml has a [tool.mutmut] section; this script writes its own setup.cfg")
 
 
+def top_level_functions(source: str) -> list[ast.FunctionDef | ast.AsyncFunctionDef]:
+    """The module-level function definitions of a Python source.
+
+    Args:
+        source: The module's text.
+    """
+    return [node for node in ast.parse(source).body if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef)]
+
+
+def fence_other_functions(source: str, pattern: str) -> str:
+    """``source`` with every top-level function whose name does not match ``pattern`` between
+    ``# pragma: no mutate start`` and ``# pragma: no mutate end`` lines (mutmut leaves it alone).
+
+    Args:
+        source: The module's text.
+        pattern: Regular expression (full match) of the names that stay mutated.
+
+    Raises:
+        SystemExit: No function matches (a stale pattern after a rename or a split).
+    """
+    functions = top_level_functions(source)
+    if not any(re.fullmatch(pattern, node.name) for node in functions):
+        raise SystemExit(f"no top-level function matches {pattern!r}")
+    lines = source.splitlines(keepends=True)
+    for node in sorted(functions, key=lambda node: node.lineno, reverse=True):
+        if re.fullmatch(pattern, node.name):
+            continue
+        first = min([node.lineno] + [decorator.lineno for decorator in node.decorator_list]) - 1
+        assert node.end_lineno is not None
+        lines.insert(node.end_lineno, "# pragma: no mutate end\n")
+        lines.insert(first, "# pragma: no mutate start\n")
+    return "".join(lines)
+
+
+def _fence_group(group: dict, work: Path) -> None:
+    """In the copy at ``work``, fence off the functions the group's ``only_functions`` leaves out.
+
+    Args:
+        group: A group of ``mutation_groups.toml``.
+        work: The copy of the repository.
+    """
+    for path, pattern in group.get("only_functions", {}).items():
+        if path not in group["source"]:
+            raise SystemExit(f"group {group['name']!r}: only_functions names {path}, which is not in its source")
+        target = work / path
+        try:
+            target.write_text(fence_other_functions(target.read_text(), pattern))
+        except SystemExit as exc:
+            raise SystemExit(f"group {group['name']!r}, {path}: {exc}") from None
+
+
 def _environment() -> dict[str, str]:
     """This process's environment without PYTHONPATH: the tests must import the mutated copy."""
     return {key: value for key, value in os.environ.items() if key != "PYTHONPATH"}
 
 
-def run_group(group: dict, jobs: int) -> dict:
-    """Run mutmut on one group; return its counts and survivors.
+def _commit() -> str:
+    """The checked-out commit (with ``+dirty`` when the work tree has changes), for the record."""
+    head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True)
+    dirty = subprocess.run(["git", "status", "--porcelain"], cwd=ROOT, capture_output=True, text=True)
+    return head.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
+
+
+def run_group(group: dict, jobs: int, keep: Path | None = None) -> dict:
+    """Run mutmut on one group; return its counts, survivors and wall time.
 
     Args:
         group: ``name``, ``source`` (files to mutate) and ``tests`` (targeted tests).
         jobs: mutmut's ``--max-children``.
+        keep: folder to run in and keep (for ``mutmut show``/``apply`` afterwards); a temporary
+            folder, removed at the end, when None.
     """
+    missing = [path for path in group["source"] + group["tests"] if not (ROOT / path).exists()]
+    if missing:
+        raise SystemExit(f"group {group['name']!r} names files that do not exist: {missing}")
+    started = time.monotonic()
     with tempfile.TemporaryDirectory(prefix=f"mutation-{group['name']}-") as folder:
-        work = Path(folder)
+        work = Path(folder) if keep is None else keep / group["name"]
+        if keep is not None:
+            shutil.rmtree(work, ignore_errors=True)
+            work.mkdir(parents=True)
         _copy_repository(work)
+        _fence_group(group, work)
         # The whole package is copied (so the tests import the mutated copy, not an installed
         # one); only the group's files are mutated.
         lines = ["[mutmut]", "source_paths=", "    puma_control", "only_mutate="] + [
@@ -95,7 +167,7 @@ def run_group(group: dict, jobs: int) -> dict:
             name, _, status = line.strip().rpartition(": ")
             if name:
                 statuses[name] = status.strip()
-        survivors = sorted(name for name, status in statuses.items() if status == "survived")
+        survivors = sorted(name for name, status in statuses.items() if status in SURVIVED)
         diffs = {}
         for name in survivors:
             shown = subprocess.run(
@@ -107,9 +179,15 @@ def run_group(group: dict, jobs: int) -> dict:
             )
             diffs[name] = shown.stdout
         total = len(statuses)
+        if total == 0:
+            raise SystemExit(
+                f"group {group['name']!r}: mutmut made no mutants:\n{run.stdout[-3000:]}{run.stderr[-3000:]}"
+            )
         killed = sum(status in KILLED for status in statuses.values())
         return {
             "group": group["name"],
+            "commit": _commit(),
+            "wall_time_s": round(time.monotonic() - started, 1),
             "mutants": total,
             "killed": killed,
             "kill_rate_percent": round(100.0 * killed / total, 1) if total else float("nan"),
@@ -124,18 +202,20 @@ def main() -> int:
     """Parse the command line and run the chosen groups."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--groups", nargs="*", default=None, help="group names (default: all)")
-    parser.add_argument("--jobs", type=int, default=2, help="parallel mutants (mutmut --max-children)")
+    parser.add_argument("--jobs", type=int, default=1, help="parallel mutants (mutmut --max-children)")
     parser.add_argument("--out", default="mutation.json", help="JSON summary")
+    parser.add_argument("--keep", type=Path, default=None, help="keep each group's mutmut folder under this folder")
     args = parser.parse_args()
     groups = tomllib.loads((ROOT / "scripts" / "mutation_groups.toml").read_text())["group"]
     chosen = [g for g in groups if args.groups is None or g["name"] in args.groups]
     summaries = []
     for group in chosen:
-        summary = run_group(group, args.jobs)
+        summary = run_group(group, args.jobs, args.keep)
         summaries.append(summary)
         print(
             f"{summary['group']}: {summary['killed']} of {summary['mutants']} killed "
-            f"({summary['kill_rate_percent']} %); {summary['statuses']}",
+            f"({summary['kill_rate_percent']} %); {summary['statuses']}; "
+            f"{summary['wall_time_s']} s on {summary['commit']}",
             flush=True,
         )
         for name in summary["survivors"]:

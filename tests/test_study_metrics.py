@@ -108,3 +108,141 @@ def test_lyapunov_rise_of_the_adaptive_metrics_uses_the_running_minimum():
     v = np.array([4.0, 3.0, 3.2, 1.0, 1.05, 0.5])
     assert largest_rise(v) == pytest.approx(0.2)
     assert largest_rise(v) != pytest.approx(np.max(v - np.maximum.accumulate(v)))
+
+
+def first_order(t: np.ndarray, start: float, tau: float, before: float, after: float) -> np.ndarray:
+    """``before`` until ``start``, then an exponential approach to ``after`` with time constant tau."""
+    rise = 1.0 - np.exp(-np.clip(t - start, 0.0, None) / tau)
+    return np.where(t >= start, before + (after - before) * rise, before)
+
+
+def test_parallel_metrics_per_step_and_the_filter_in_step_2_from_a_synthetic_run():
+    from puma_control.report.studies.force_control import FORCE_LEVELS, force_study_setup
+    from puma_control.report.studies.parallel_force import END_WINDOW, parallel_metrics
+
+    model = load_puma("planar")
+    setup = force_study_setup()
+    steps = (1.0, 3.0, 5.0)  # [s]
+    t = np.arange(7001) * DT  # to 7 s
+    levels = (0.0, *FORCE_LEVELS)  # 0 -> 25 -> 15 -> 0 N
+    taus = (0.1, 0.2, 0.15)  # [s]
+    offsets = (0.2, -0.1, 0.15)  # [N] where each step settles, inside its 2 % band
+    force = np.zeros(t.size)
+    for i, start in enumerate(steps):
+        previous = force[np.searchsorted(t, start) - 1]
+        segment = first_order(t, start, taus[i], previous, levels[i + 1] + offsets[i])
+        force = np.where(t >= start, segment, force)
+    contact_force = np.zeros((t.size, 3))
+    contact_force[:, 0] = force  # along the push direction +x
+    contact_force[:, 1] = 100.0  # across it: not part of the contact force along +x
+    # joints off the desired path by a known amount at the end of each step
+    joint_offsets = np.array([[0.01, 0.0, 0.0], [0.0, -0.02, 0.0], [0.0, 0.0, 0.03]])  # [rad]
+    q = np.tile(setup.q0, (t.size, 1))
+    for i, start in enumerate(steps):
+        q[t >= start] = setup.q0 + joint_offsets[i]
+    in_contact = np.ones(t.size)
+    in_contact[t >= 6.9] = 0.0  # the last 0.1 s of the 0.2 s end window of step 3
+    offset = np.full(t.size, 0.01)  # [m] the wall's surface moved 10 mm along its normal (-x)
+    depth = np.full(t.size, -0.004)  # [m] flange 4 mm off the surface at the end
+    filter_position = np.zeros((t.size, 3))
+    filter_position[:, 0] = np.where(t < steps[2], 4e-3 + 1e-3 * t, 9e-3)  # [m]
+    filter_position[:, 1] = 1.0
+    # in step 2 (from 3 s to 5 s) the filter's rate decays; 1 m/s outside step 2 must not count
+    in_step2 = (t >= steps[1]) & (t < steps[2])
+    decay = np.exp(-(t - steps[1]) / 0.3)
+    velocity = np.zeros((t.size, 3))
+    velocity[:, 0] = np.where(in_step2, -0.05 * decay, 1.0)  # [m/s]
+    velocity[:, 1] = 5.0
+    acceleration = np.zeros((t.size, 3))
+    acceleration[:, 0] = np.where(in_step2, 0.2 * decay, -3.0)  # [m/s^2]
+    acceleration[:, 2] = 7.0
+    p_desired = np.tile(model.frame_position(setup.q0), (t.size, 1))
+    run = synthetic_run(
+        t,
+        q,
+        model,
+        contact_force=contact_force,
+        telemetry={
+            "p_desired": p_desired,
+            "filter_position": filter_position,
+            "filter_velocity": velocity,
+            "filter_acceleration": acceleration,
+        },
+        environment={"spring_wall.in_contact": in_contact, "spring_wall.offset": offset, "spring_wall.depth": depth},
+    )
+    run.metadata["step_times"] = list(steps)
+    metrics = parallel_metrics(run, setup)
+
+    # y = y_inf + A e^{-s/tau} with y_inf = level + c: inside |y - level| <= b |S| once
+    # c + A e^{-s/tau} = sign(A) b |S|; the peak of z = (y - previous level) / S is y_inf's
+    for i in range(3):
+        size = levels[i + 1] - levels[i]
+        start_value = levels[i] + (offsets[i - 1] if i else 0.0)
+        final_value = levels[i + 1] + offsets[i]
+        amplitude = start_value - final_value
+        band = 0.02 * abs(size)
+        expected = -taus[i] * np.log((np.sign(amplitude) * band - offsets[i]) / amplitude)
+        assert metrics.settling_time_step_s[i] == pytest.approx(expected, abs=2 * DT)
+        assert metrics.overshoot_step_percent[i] == pytest.approx(100.0 * max(0.0, offsets[i] / size), abs=1e-2)
+        assert metrics.force_error_end_step_N[i] == pytest.approx(-offsets[i], abs=1e-3)
+        assert metrics.joint_deviation_end_step_rad[i] == pytest.approx(np.abs(joint_offsets[i]).sum(), rel=1e-6)
+    np.testing.assert_allclose(metrics.in_contact_end_step_percent, [100.0, 100.0, 50.0], atol=1.0)
+    assert metrics.flange_gap_to_wall_end_mm == pytest.approx(4.0)
+    # desired point 50 mm in front of the rest surface, which moved 10 mm toward it
+    assert metrics.reference_inside_wall_end_mm == pytest.approx(-40.0, rel=1e-9)
+    assert END_WINDOW == 0.2
+    last_before_step3 = t[t < steps[2]][-1]
+    assert metrics.filter_position_end_step2_mm == pytest.approx(4.0 + last_before_step3, rel=1e-9)
+    assert metrics.filter_speed_peak_step2_mm_per_s == pytest.approx(50.0, rel=1e-6)
+    assert metrics.filter_speed_end_step2_mm_per_s == pytest.approx(50.0 * np.exp(-1.8 / 0.3), rel=0.01)
+    assert metrics.filter_acceleration_peak_step2_mm_per_s2 == pytest.approx(200.0, rel=1e-6)
+    assert metrics.filter_acceleration_end_step2_mm_per_s2 == pytest.approx(200.0 * np.exp(-1.8 / 0.3), rel=0.01)
+
+
+class _RecordedAdaptive:
+    """What adaptive_run_metrics reads of a controller: its Lyapunov function along a run and
+    its base-parameter map (None: estimates are standard parameters)."""
+
+    base = None
+
+    def __init__(self, lyapunov: np.ndarray) -> None:
+        self._lyapunov = lyapunov
+
+    def lyapunov(self, result, plant) -> np.ndarray:
+        return self._lyapunov
+
+
+def test_adaptive_run_metrics_lyapunov_and_base_parameter_errors():
+    from puma_control.model.base_parameters import base_parameters
+    from puma_control.report.studies.adaptive import adaptive_run_metrics
+
+    model = load_puma("planar")
+    t = np.arange(0.0, 0.5 + DT / 2, DT)
+    q = np.tile([0.0, 0.8, -2.4], (t.size, 1))
+    truth = model.parameters()
+    estimates = np.tile(truth, (t.size, 1))
+    estimates[0] = 1.1 * truth  # every parameter 10 % high at the start, exact at the end
+    lyapunov = np.full(t.size, 5.0)  # [J]
+    lyapunov[100:] = 2.0
+    lyapunov[300:] = 2.7  # a rise of 0.7 J over the running minimum (not over the start)
+    run = synthetic_run(t, q, model, telemetry={"q_desired": q, "parameter_estimate": estimates})
+    metrics = adaptive_run_metrics(run, model, _RecordedAdaptive(lyapunov))
+    assert metrics.lyapunov_initial_J == 5.0
+    assert metrics.lyapunov_final_J == 2.7
+    assert metrics.lyapunov_max_rise_J == pytest.approx(0.7, rel=1e-9)
+    # the base parameters are linear in the standard ones: 10 % high stays 10 % high
+    assert metrics.base_parameter_error_initial_percent == pytest.approx(10.0, rel=1e-9)
+    assert metrics.base_parameter_error_final_percent == pytest.approx(0.0, abs=1e-9)
+    np.testing.assert_array_equal(run.telemetry["lyapunov_J"], lyapunov)
+    assert run.metadata["true_parameters"] == [float(v) for v in truth]
+    assert metrics.tracking.rms_error_joints_rad == 0.0
+    # estimates already in base coordinates (a controller with a base map) are compared directly
+    base = base_parameters(model)
+    recorded = _RecordedAdaptive(lyapunov)
+    recorded.base = base
+    in_base = np.tile(base.from_standard(truth), (t.size, 1))
+    in_base[-1] *= 0.8
+    run_base = synthetic_run(t, q, model, telemetry={"q_desired": q, "parameter_estimate": in_base})
+    metrics_base = adaptive_run_metrics(run_base, model, recorded)
+    assert metrics_base.base_parameter_error_initial_percent == pytest.approx(0.0, abs=1e-9)
+    assert metrics_base.base_parameter_error_final_percent == pytest.approx(20.0, rel=1e-9)

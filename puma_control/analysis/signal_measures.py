@@ -100,7 +100,7 @@ def longest_interval(t: np.ndarray, mask: np.ndarray) -> float:
         if value and start is None:
             start = k
         if (not value or k == len(mask) - 1) and start is not None:
-            stop = k if not value else min(k + 1, len(t) - 1)
-            best = max(best, float(t[stop] - t[start]))
+            # the run ends at sample k: the first False one, or the last sample
+            best = max(best, float(t[k] - t[start]))
             start = None
     return best

@@ -15,7 +15,7 @@ reproduction. Any other exception raised inside a check propagates as a
 
 How to add a claim: write ``check(m: Metrics) -> Verdict`` in the study's claims module,
 reading fields of the study's metrics class, and add a :class:`Claim` to the study's
-``claims``; then pin its expected status in ``tests/test_claims_pinned.py``.
+``claims``; then pin its expected status in ``tests/claims_pins.py``.
 """
 
 from __future__ import annotations
