@@ -246,3 +246,19 @@ def test_adaptive_run_metrics_lyapunov_and_base_parameter_errors():
     metrics_base = adaptive_run_metrics(run_base, model, recorded)
     assert metrics_base.base_parameter_error_initial_percent == pytest.approx(0.0, abs=1e-9)
     assert metrics_base.base_parameter_error_final_percent == pytest.approx(20.0, rel=1e-9)
+
+
+def test_flat_joint_tracking_metrics_are_the_typed_ones_under_a_prefix():
+    from puma_control.report.setups import joint_tracking_metrics
+
+    model = load_puma("planar")
+    t = np.arange(0.0, 0.2 + DT / 2, DT)
+    q_desired = np.tile([0.0, 0.8, -2.4], (t.size, 1))
+    offset = np.array([0.01, -0.02, 0.04])  # [rad]
+    run = synthetic_run(t, q_desired + offset, model, telemetry={"q_desired": q_desired})
+    flat = joint_tracking_metrics(run, model, "ct_")
+    for j in range(3):
+        assert flat[f"ct_rms_error_joint{j + 1}_rad"] == pytest.approx(abs(offset[j]), rel=1e-9)
+        assert flat[f"ct_max_error_joint{j + 1}_rad"] == pytest.approx(abs(offset[j]), rel=1e-9)
+    assert flat["ct_rms_error_joints_rad"] == pytest.approx(np.sqrt(np.mean(offset**2)), rel=1e-9)
+    assert set(joint_tracking_metrics(run, model)) == {key.removeprefix("ct_") for key in flat}
