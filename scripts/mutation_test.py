@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import ast
+import difflib
 import json
 import os
 import re
@@ -99,6 +100,34 @@ def _fence_group(group: dict, work: Path) -> None:
             raise SystemExit(f"group {group['name']!r}, {path}: {exc}") from None
 
 
+def survivor_diffs(work: Path, names: list[str]) -> dict[str, str]:
+    """The changed lines of each named mutant, read from mutmut's mutated sources (one
+    ``mutmut show`` per survivor would start a Python process each).
+
+    Args:
+        work: The folder mutmut ran in.
+        names: Mutant names (``package.module.x_function__mutmut_3``).
+    """
+    sources: dict[str, dict[str, str]] = {}
+    diffs = {}
+    for name in names:
+        module, _, function = name.rpartition(".")
+        if module not in sources:
+            path = work / "mutants" / (module.replace(".", "/") + ".py")
+            text = path.read_text()
+            sources[module] = {
+                node.name: ast.get_source_segment(text, node) or ""
+                for node in ast.walk(ast.parse(text))
+                if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef)
+            }
+        original_name = function.rpartition("__mutmut_")[0] + "__mutmut_orig"
+        original = sources[module].get(original_name, "")
+        mutated = sources[module].get(function, "").replace(function, original_name, 1)
+        lines = difflib.unified_diff(original.splitlines(), mutated.splitlines(), lineterm="", n=0)
+        diffs[name] = "\n".join(line for line in lines if line[:1] in "+-" and line[:3] not in ("+++", "---"))
+    return diffs
+
+
 def _environment() -> dict[str, str]:
     """This process's environment without PYTHONPATH: the tests must import the mutated copy."""
     return {key: value for key, value in os.environ.items() if key != "PYTHONPATH"}
@@ -168,16 +197,7 @@ def run_group(group: dict, jobs: int, keep: Path | None = None) -> dict:
             if name:
                 statuses[name] = status.strip()
         survivors = sorted(name for name, status in statuses.items() if status in SURVIVED)
-        diffs = {}
-        for name in survivors:
-            shown = subprocess.run(
-                [sys.executable, "-m", "mutmut", "show", name],
-                cwd=work,
-                capture_output=True,
-                text=True,
-                env=_environment(),
-            )
-            diffs[name] = shown.stdout
+        diffs = survivor_diffs(work, survivors)
         total = len(statuses)
         if total == 0:
             raise SystemExit(

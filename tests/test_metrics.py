@@ -301,7 +301,9 @@ def _step(y=Y_OK, **overrides):
         (lambda: rms(T_OK, np.zeros((11, 2, 2))), r"shape \(N,\) or \(N, n\)"),
         (lambda: rms(T_OK.reshape(1, -1), Y_OK), r"t must have shape \(N,\)"),
         (lambda: max_abs([1.0, np.inf]), r"x contains NaN or inf"),
-        (lambda: tracking_errors(T_OK, np.zeros((11, 3)), np.zeros((11, 2))), r"same columns"),
+        (lambda: tracking_errors(T_OK, np.zeros((11, 3)), np.zeros((11, 2))), r"pass both with the same columns"),
+        (lambda: tracking_errors(T_OK, NAN_AFTER(Y_OK, 0.5), Y_OK), r"actual contains NaN"),
+        (lambda: max_abs([]), r"N >= 1, got shape \(0,\)"),
         (lambda: tracking_errors(T_OK, np.zeros(11), np.zeros(12)), r"desired has 12 samples"),
         (lambda: tracking_errors(T_OK, np.zeros(11), "abc"), r"desired must be a numeric"),
         (lambda: _step(y_initial=1.0), r"step size .* is zero"),
@@ -320,9 +322,38 @@ def _step(y=Y_OK, **overrides):
             r"steady_state_window <= t\[-1\] - t_step",
         ),
         (lambda: steady_state_error(T_OK, Y_OK, 1.0, window=-1.0), r"0 < window"),
-        (lambda: steady_state_error(T_OK, np.zeros((11, 2)), [1.0, 2.0, 3.0]), r"does not fit y"),
+        (
+            lambda: steady_state_error(T_OK, np.zeros((11, 2)), [1.0, 2.0, 3.0]),
+            r"does not fit y .* pass a scalar, one value per column, or an array of the same shape as y",
+        ),
+        (lambda: steady_state_error(T_OK, NAN_AFTER(Y_OK, 0.5), 1.0), r"^y contains NaN"),
+        (lambda: steady_state_error(T_OK, Y_OK, np.full(11, np.nan)), r"^reference contains NaN"),
+        (lambda: steady_state_error(T_OK, Y_OK, np.zeros((11, 1))), r"^reference must have shape at most 1 dim"),
+        (lambda: steady_state_error(T_OK, Y_OK, 1.0, window=2.0), r"window <= t\[-1\] - t\[0\] = 1.0"),
     ],
 )
 def test_invalid_input_raises_with_a_message_that_says_what_is_wrong(call, message):
     with pytest.raises(InvalidInputError, match=message):
         call()
+
+
+def test_one_sample_maximum_and_float_results_for_one_dimensional_signals():
+    assert max_abs([-3.0]) == 3.0
+    t = np.linspace(0.0, 1.0, 11)
+    assert type(rms(t, np.ones(11))) is float
+    assert type(max_abs(np.ones(11))) is float
+    assert type(steady_state_error(t, np.ones(11), 2.0)) is float
+
+
+def test_default_steady_state_window_is_a_tenth_of_a_span_that_does_not_start_at_zero():
+    t = np.linspace(10.0, 20.0, 11)  # [s]: span 10 s, default window the last 1 s
+    # reference 0, y = t: the mean of -y over [19, 20] s is -19.5 (trapezoids exact for a line)
+    assert steady_state_error(t, t, 0.0) == pytest.approx(-19.5, abs=1e-12)
+
+
+def test_both_tracking_error_arrays_are_read_only():
+    t = np.linspace(0.0, 1.0, 11)
+    errors = tracking_errors(t, np.ones((11, 2)), np.zeros((11, 2)))
+    for array in (errors.rms, errors.max_abs):
+        with pytest.raises(ValueError, match="read-only"):
+            array[0] = 0.0

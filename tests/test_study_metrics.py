@@ -262,3 +262,120 @@ def test_flat_joint_tracking_metrics_are_the_typed_ones_under_a_prefix():
         assert flat[f"ct_max_error_joint{j + 1}_rad"] == pytest.approx(abs(offset[j]), rel=1e-9)
     assert flat["ct_rms_error_joints_rad"] == pytest.approx(np.sqrt(np.mean(offset**2)), rel=1e-9)
     assert set(joint_tracking_metrics(run, model)) == {key.removeprefix("ct_") for key in flat}
+
+
+BINARY_DT = 2.0**-10  # [s] a step whose multiples are exact: window edges fall on samples
+
+
+def hybrid_run(error: np.ndarray, t: np.ndarray, t_contact: float, engaged: np.ndarray, z_error: np.ndarray):
+    """A hybrid run with the force error f_d - f = ``error`` from ``t_contact`` on (0 N before),
+    the engagement flags ``engaged`` and z_d - z = ``z_error``."""
+    from puma_control.report.studies.hybrid_loop import DESIRED_FORCE
+
+    model = load_puma("planar")
+    q = np.tile([0.0, 1.13, -2.7], (t.size, 1))
+    contact_force = np.zeros((t.size, 3))
+    contact_force[:, 0] = np.where(t >= t_contact, DESIRED_FORCE - error, 0.0)
+    contact_force[:, 2] = 40.0  # across the push direction: not part of the contact force
+    p_error = np.zeros((t.size, 3))
+    p_error[:, 2] = -z_error  # telemetry p_error is p - p_d
+    p_error[:, 0] = 1.0
+    rises = np.diff(engaged, prepend=0.0) > 0
+    return synthetic_run(
+        t,
+        q,
+        model,
+        contact_force=contact_force,
+        telemetry={"engaged": engaged, "engagements": np.cumsum(rises), "p_error": p_error},
+        environment={"spring_wall.in_contact": (t >= t_contact).astype(float)},
+    )
+
+
+def test_hybrid_windows_settling_and_engagements_at_exact_sample_edges():
+    from puma_control.report.studies.hybrid_force import hybrid_metrics
+
+    t = np.arange(4097) * BINARY_DT  # 0 ... 4 s
+    t_contact, t_engage = 0.25, 0.5  # [s]
+    # f_d - f: outside the 2 % band (0.5 N) to 2.5 s; exactly on the band's edge to 3 s; 0.1 N then
+    error = np.select(
+        [t < 0.75, t == 0.75, t < 1.75, t == 1.75, t <= 2.5, t <= 3.0],
+        [5.0, 2.0, 0.9, -1.0, -0.8, 0.5],
+        0.1,
+    )
+    engaged = (t >= t_engage).astype(float)
+    engaged[-2] = 0.0  # lost and regained on the last sample: two engagements in all
+    z_error = np.where(t < t_engage, 0.010, 0.001)  # [m]
+    z_error[t == t_engage] = 0.003  # the largest z error after engagement is at engagement
+    metrics = hybrid_metrics(hybrid_run(error, t, t_contact, engaged, z_error))
+    assert metrics.first_contact_s == t_contact and metrics.engaged_s == t_engage
+    assert metrics.engagements_count == 2
+    # window [t_e + 0.25, t_e + 1.25] = [0.75, 1.75] s, both edges included: 2.0 - (-1.0) N
+    assert metrics.force_peak_to_peak_N == pytest.approx(3.0, abs=1e-12)
+    # last sample outside the band at 2.5 s (the band's edge is inside): settled one sample later
+    assert metrics.force_settling_time_s == pytest.approx(2.5 + BINARY_DT - t_engage, abs=1e-12)
+    assert metrics.steady_state_force_error_N == pytest.approx(0.1, abs=1e-12)
+    assert metrics.z_position_error_peak_mm == pytest.approx(3.0, rel=1e-12)
+
+
+def test_hybrid_settling_on_the_last_sample_and_never():
+    from puma_control.report.studies.hybrid_force import hybrid_metrics
+
+    t = np.arange(4097) * BINARY_DT
+    engaged = (t >= 0.5).astype(float)
+    z_error = np.full(t.size, 0.001)
+    error = np.where(t < t[-1], 3.0 + 0.1 * np.sin(40 * t), 0.0)  # inside the band only at the last sample
+    settled_last = hybrid_metrics(hybrid_run(error, t, 0.25, engaged, z_error))
+    assert settled_last.force_settling_time_s == pytest.approx(t[-1] - 0.5, abs=1e-12)
+    never = hybrid_metrics(hybrid_run(3.0 + 0.1 * np.sin(40 * t), t, 0.25, engaged, z_error))
+    assert np.isnan(never.force_settling_time_s)
+
+
+def test_hybrid_metrics_of_a_run_that_never_touches_the_wall_are_nan():
+    from puma_control.report.studies.hybrid_force import hybrid_metrics
+
+    t = np.arange(2049) * BINARY_DT
+    run = hybrid_run(np.full(t.size, 1.0), t, np.inf, np.zeros(t.size), np.zeros(t.size))
+    metrics = hybrid_metrics(run)
+    assert np.isnan(metrics.first_contact_s) and np.isnan(metrics.engaged_s)
+    assert metrics.engagements_count == 0
+    assert np.isnan(metrics.force_peak_to_peak_N) and np.isnan(metrics.z_position_error_peak_mm)
+    assert np.isnan(metrics.force_decay_rate_per_s) and np.isnan(metrics.force_z_error_phase_deg)
+
+
+def test_hybrid_phase_over_whole_periods_from_the_window_start_and_the_decay_window():
+    from puma_control.report.studies.hybrid_force import hybrid_metrics
+
+    t = np.arange(4097) * BINARY_DT
+    t_engage = 0.5
+    engaged = (t >= t_engage).astype(float)
+    late = t >= t_engage + 0.25
+    periods = 13  # whole periods over the samples from t_e + 0.25 s to the end
+    frequency = periods / (late.sum() * BINARY_DT)
+    omega, lag = 2 * np.pi * frequency, np.radians(-120.0)
+    error = np.where(late, 2.0 * np.cos(omega * (t - 0.75)), 1.0)
+    z_error = np.where(late, 0.002 * np.cos(omega * (t - 0.75) + lag), 0.0)
+    metrics = hybrid_metrics(hybrid_run(error, t, 0.25, engaged, z_error))
+    assert metrics.force_z_error_phase_deg == pytest.approx(-120.0, abs=1e-6)
+
+    # decay: extrema of a zigzag error after engagement, not on one exponential; the fit uses
+    # those from t_e + 0.3 s to t_e + 2 s
+    samples = 512 + np.array([0, 410, 614, 922, 1229, 1536, 1843, 2458, 2765, 3000])
+    values = np.array([0.0, 4.0, -2.0, 1.5, -0.6, 0.5, -0.1, 0.08, -0.07, 0.0])
+    zigzag = np.interp(t, t[samples], values)
+    metrics = hybrid_metrics(hybrid_run(zigzag, t, 0.25, engaged, np.zeros(t.size)))
+    fitted = samples[1:7]
+    slope = np.polyfit(t[fitted], np.log(np.abs(values[1:7])), 1)[0]
+    assert metrics.force_decay_rate_per_s == pytest.approx(-slope, rel=1e-9)
+
+
+def test_share_of_time_counts_the_reaching_sample_and_a_strict_factor_of_ten():
+    from puma_control.report.studies.robust_varying import wider_than_s
+
+    t = np.arange(9) * 0.125  # [s]
+    phi = np.ones(9)
+    s = np.ones(9)
+    s[4] = 0.0  # phi > 10 |s| at the reaching sample only
+    s[6] = 0.1  # phi = 10 |s| exactly: not wider
+    share, longest = wider_than_s(t, s, phi, reach_time=t[4])
+    assert share == pytest.approx(100.0 * 0.125 / 0.5)  # one step of the 0.5 s after reaching
+    assert longest == pytest.approx(0.125)

@@ -139,15 +139,18 @@ def hybrid_metrics(result: SimulationResult) -> HybridRunMetrics:
     outside = np.flatnonzero(np.abs(error) > 0.02 * DESIRED_FORCE)
     settled = float(t[outside[-1] + 1] - t_engage) if outside.size and outside[-1] + 1 < t.size else float("nan")
     late = t >= t_engage + start
+    after_engagement = t >= t_engage
+    # A run that never engages has NaN figures after engagement, not a reduction of nothing.
+    z_error = np.abs(result.telemetry["p_error"][after_engagement, 2])
     return HybridRunMetrics(
         first_contact_s=float(t[np.argmax(contact)]) if contact.any() else float("nan"),
         engaged_s=t_engage,
         engagements_count=float(result.telemetry["engagements"][-1]),
-        force_peak_to_peak_N=float(np.ptp(force[window])),
+        force_peak_to_peak_N=float(np.ptp(force[window])) if window.any() else float("nan"),
         force_decay_rate_per_s=decay_rate(t, error, t_engage + 0.3, t_engage + 2.0),
         force_settling_time_s=settled,
         steady_state_force_error_N=float(np.mean(error[t >= t[-1] - STEADY_WINDOW_S])),
-        z_position_error_peak_mm=float(1e3 * np.abs(result.telemetry["p_error"][t >= t_engage, 2]).max()),
+        z_position_error_peak_mm=float(1e3 * z_error.max()) if z_error.size else float("nan"),
         # Report Fig. 36: z_d - z against f_d - f (180 degrees: "out of phase").
         force_z_error_phase_deg=phase_deg(error[late], -result.telemetry["p_error"][late, 2]),
     )
