@@ -332,3 +332,12 @@ def test_c35_hybrid_faster_than_parallel():
     par = parallel(settling_time_step_s=(1.67, 1.3, 0.3))
     assert passed("C35", **hybrid(true_kdf100__force_settling_time_s=0.62), **par)
     assert not passed("C35", **hybrid(true_kdf100__force_settling_time_s=2.0), **par)
+
+
+@pytest.mark.parametrize("key", sorted(CLAIMS))
+def test_every_verdict_shows_our_value_and_its_condition_as_text(key):
+    verdict = CLAIMS[key].check(Metrics({name: build(kind) for name, kind in KINDS.items()}))
+    assert isinstance(verdict.ours, str) and verdict.ours.strip()
+    assert isinstance(verdict.condition, str) and verdict.condition.strip()
+    assert isinstance(verdict.note, str)
+    assert isinstance(verdict.passed, bool)

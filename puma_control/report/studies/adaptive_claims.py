@@ -47,8 +47,9 @@ def check_lyapunov(m: Metrics) -> Verdict:
     """
     run = m.get("adaptive-p1000", AdaptiveComparisonMetrics)
     fall, rise = run.lyapunov_initial_J - run.lyapunov_final_J, run.lyapunov_max_rise_J
+    share = f"{100 * rise / fall:.2g} % of the fall" if fall > 0 else "V did not fall"
     return Verdict(
-        f"V fell by {fall:.3g} J; largest rise {rise:.2g} J ({100 * rise / fall:.2g} % of the fall)",
+        f"V fell by {fall:.3g} J; largest rise {rise:.2g} J ({share})",
         "largest rise < 1 % of the fall (the 1 kHz sampling's error; continuous time: dV/dt = -s'Ks <= 0)",
         fall > 0 and rise < LYAPUNOV_RISE_SHARE * fall,
     )

@@ -174,20 +174,35 @@ def notes_matched(metrics: RobustRunMetrics) -> list[str]:
     return render_notes("robust", values, sections=["layer", "matched"])
 
 
-def in_layer_check(study: str):
+def in_layer_verdict(m: Metrics, study: str) -> Verdict:
     """The check "100 % of the time inside after reaching, on every joint" of ``study``.
 
     Args:
+        m: This run's metrics.
         study: The study whose run is checked.
     """
+    inside = m.get(study, RobustRunMetrics).layer.in_layer_after_reaching_joint_percent
+    return Verdict(
+        f"time inside after reaching: [{joined(inside, '.4g')}] %", "100 % on every joint", min(inside) >= 100.0
+    )
 
-    def check(m: Metrics) -> Verdict:
-        inside = m.get(study, RobustRunMetrics).layer.in_layer_after_reaching_joint_percent
-        return Verdict(
-            f"time inside after reaching: [{joined(inside, '.4g')}] %", "100 % on every joint", min(inside) >= 100.0
-        )
 
-    return check
+def check_inside_150(m: Metrics) -> Verdict:
+    """C10: every joint stays inside its layer under 150 N.
+
+    Args:
+        m: This run's metrics.
+    """
+    return in_layer_verdict(m, "robust-constant-150")
+
+
+def check_inside_matched(m: Metrics) -> Verdict:
+    """C12: matched models, every joint stays inside its layer.
+
+    Args:
+        m: This run's metrics.
+    """
+    return in_layer_verdict(m, "robust-matched-150")
 
 
 def check_leaves_250(m: Metrics) -> Verdict:
@@ -212,7 +227,7 @@ C10 = Claim(
     "Figs. 16-17",
     "Under 150 N per axis (inside the 200 N design) every joint stays within its boundary layer",
     "all joints inside",
-    in_layer_check("robust-constant-150"),
+    check_inside_150,
 )
 C11 = Claim(
     "C11",
@@ -228,7 +243,7 @@ C12 = Claim(
     "(theory)",
     "Matched models, disturbance inside the bound: once inside, s never leaves the boundary layer",
     "guaranteed by the sliding condition",
-    in_layer_check("robust-matched-150"),
+    check_inside_matched,
     guaranteed=True,
 )
 
