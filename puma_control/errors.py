@@ -106,6 +106,21 @@ class SimulationFailedError(PumaControlError):
         self.time = time
         self.result = result
 
+    def __reduce__(self):  # pickle (process pools) calls __init__ with the keywords too
+        return _rebuild_stopped_run, (type(self), str(self), self.time, self.result)
+
+
+def _rebuild_stopped_run(cls: type, message: str, time: float, result: Any) -> BaseException:
+    """Rebuild a pickled error of a stopped run (its ``__init__`` takes keywords).
+
+    Args:
+        cls: The error's class.
+        message: Its message.
+        time: Its ``time``, in [s].
+        result: Its ``result``.
+    """
+    return cls(message, time=time, result=result)
+
 
 class SimulationDivergedError(SimulationFailedError):
     """A simulation produced NaN, inf or a state beyond physical bounds (see
@@ -136,6 +151,9 @@ class SimulationInterruptedError(KeyboardInterrupt):
         super().__init__(message)
         self.time = time
         self.result = result
+
+    def __reduce__(self):  # pickle (process pools) calls __init__ with the keywords too
+        return _rebuild_stopped_run, (type(self), str(self), self.time, self.result)
 
     @property
     def problem(self) -> str:

@@ -10,7 +10,9 @@ too.
 
 from __future__ import annotations
 
+import json
 import os
+import pickle
 import signal
 import subprocess
 import sys
@@ -24,7 +26,13 @@ import pytest
 from puma_control import load_puma
 from puma_control.controllers import ComputedTorque
 from puma_control.environment import AppliedWrench
-from puma_control.errors import PumaControlError, SimulationInterruptedError
+from puma_control.errors import (
+    JointLimitError,
+    PumaControlError,
+    SimulationDivergedError,
+    SimulationFailedError,
+    SimulationInterruptedError,
+)
 from puma_control.simulation import Simulator
 from puma_control.simulation.result import SimulationResult
 from puma_control.trajectories import Constant, MinimumJerk
@@ -170,3 +178,24 @@ def test_sigint_to_a_simulating_process_saves_the_finished_rows(tmp_path):
     short = Simulator(plant, ComputedTorque(plant, Constant(q0 + 0.2)), dt=DT).run(1.0, q0)
     for name in ("t", "q", "v", "tau", "ee_position"):
         np.testing.assert_array_equal(getattr(kept, name)[: len(short)], getattr(short, name), err_msg=name)
+
+
+@pytest.mark.parametrize(
+    "error_class", [SimulationInterruptedError, SimulationFailedError, SimulationDivergedError, JointLimitError]
+)
+def test_errors_with_a_partial_result_survive_pickling(error_class):
+    """A process pool (the report's studies, a sweep's points) pickles a worker's exception to
+    the parent; these errors take keyword arguments, which plain exception pickling drops."""
+    try:
+        simulate(0.01, None)
+    except SimulationInterruptedError as interrupt:
+        kept = interrupt.result
+    error = error_class("the run stopped at t = 0.01 s; fix what raised it", time=0.01, result=kept)
+    again = pickle.loads(pickle.dumps(error))
+    assert type(again) is error_class and str(again) == str(error) and again.time == 0.01
+    assert again.remedy == "fix what raised it"
+    for name, array in kept.to_dict().items():
+        np.testing.assert_array_equal(again.result.to_dict()[name], array)
+    assert json.dumps(again.result.metadata, sort_keys=True) == json.dumps(
+        kept.metadata, sort_keys=True
+    )  # NaN wall_time
