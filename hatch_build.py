@@ -75,7 +75,7 @@ def compile_native(root: Path, out_dir: Path) -> Path | None:
         if not found
     ]
     if missing:
-        print(f"puma-control: no {', '.join(missing)}; building without the compiled plant step", file=sys.stderr)
+        print(f"puma-control: missing {', '.join(missing)}; building without the compiled plant step", file=sys.stderr)
         return None
     assert compiler is not None and include is not None and pybind11 is not None
     target = out_dir / f"_native{sysconfig.get_config_var('EXT_SUFFIX')}"

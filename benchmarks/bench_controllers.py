@@ -19,8 +19,8 @@ The issue's goals: computed torque <= 5x RNEA, robust with state-varying F <= 15
 from __future__ import annotations
 
 import argparse
-import itertools
 import json
+import os
 import time
 from collections.abc import Callable
 
@@ -29,18 +29,16 @@ import numpy as np
 import pinocchio as pin
 
 from puma_control import load_puma
-from puma_control.controllers import (
-    ComputedTorque,
-    HybridForceMotion,
-    Measurement,
-    ParallelForceMotion,
-    SlidingAdaptive,
-    SlidingRobust,
-    TaskSpaceImpedance,
+from puma_control.controllers import ComputedTorque, Measurement
+from puma_control.controllers.report_settings import (
+    CONSTANT_BOUND,
+    FORCE_BOUND_N,
+    joint_space_controllers,
+    task_space_controllers,
 )
-from puma_control.model.disturbance_bound import EndEffectorForceBound
 from puma_control.report.setups import report_joint_trajectory
 from puma_control.simulation import Simulator
+from puma_control.simulation.native import native_status
 from puma_control.trajectories import Constant
 
 
@@ -75,66 +73,14 @@ def minimal_factories(model, reference, controllers):
         "computed_torque": minimal_laws.computed_torque(model, reference),
         "sliding_adaptive (30 parameters)": minimal_laws.sliding_adaptive(model, reference),
         "sliding_adaptive (base parameters)": minimal_laws.sliding_adaptive(model, reference, columns=base),
-        "sliding_robust (constant F)": minimal_laws.sliding_robust(model, reference, np.array([80.0, 75.0, 350.0])),
+        "sliding_robust (constant F)": minimal_laws.sliding_robust(model, reference, np.array(CONSTANT_BOUND)),
         "sliding_robust (state-varying F)": minimal_laws.sliding_robust(
-            model, reference, None, d_max=np.full(3, 200.0)
+            model, reference, None, d_max=np.full(3, FORCE_BOUND_N)
         ),
         "impedance": minimal_laws.impedance(model, hold, [100.0, 1000.0, 1000.0], [50.0] * 3),
         "parallel_force": minimal_laws.parallel_force(model, hold, 25.0 * push, 20.0, 50.0, 500.0, 20.0, 95.0),
         "hybrid_force": minimal_laws.hybrid_force(
             model, hold, 25.0 * push, hybrid.omega_p, hybrid.omega_f, 500.0, 50.0, 30.0, 100.0
-        ),
-    }
-
-
-def task_space_factories(model, q):
-    """Task-space controllers around the flange position at ``q`` (the report's gains)."""
-    hold = Constant(model.frame_position(q))
-    push = [-1.0, 0.0, 0.0]
-    return {
-        "impedance": lambda: TaskSpaceImpedance(model, hold, stiffness=[100.0, 1000.0, 1000.0], damping=50.0),
-        "parallel_force": lambda: ParallelForceMotion(
-            model,
-            hold,
-            25.0,
-            inertia=20.0,
-            damping=50.0,
-            stiffness=500.0,
-            filter_inertia=20.0,
-            filter_damping=95.0,
-            force_direction=push,
-        ),
-        "hybrid_force": lambda: HybridForceMotion(
-            model,
-            hold,
-            25.0,
-            position_selection=[1, 1, 0],
-            force_selection=[0, 0, 1],
-            rotation=[[0, 0, -1], [-1, 0, 0], [0, 1, 0]],
-            kp=500.0,
-            kd=50.0,
-            kf=30.0,
-            kdf=100.0,
-            force_direction=push,
-        ),
-    }
-
-
-def controller_factories(model, reference):
-    """Joint-space controllers to time, name -> zero-argument constructor."""
-    return {
-        "computed_torque": lambda: ComputedTorque(model, reference, kp=100.0, kd=20.0),
-        "sliding_adaptive (30 parameters)": lambda: SlidingAdaptive(
-            model, reference, k=10.0, lam=10.0, adaptation_gain=1000.0
-        ),
-        "sliding_adaptive (base parameters)": lambda: SlidingAdaptive(
-            model, reference, k=10.0, lam=10.0, adaptation_gain=1000.0, base_parameters=True
-        ),
-        "sliding_robust (constant F)": lambda: SlidingRobust(
-            model, reference, np.array([80.0, 75.0, 350.0]), lam=50.0, eta=1.0
-        ),
-        "sliding_robust (state-varying F)": lambda: SlidingRobust(
-            model, reference, EndEffectorForceBound(model, 200.0), lam=50.0, eta=1.0
         ),
     }
 
@@ -156,27 +102,37 @@ def main() -> None:
 
     force = np.array([20.0, 0.0, 0.0])
     measurement = Measurement(t=1.0, q=q, v=v, contact_force=force)
-    factories = {**controller_factories(model, reference), **task_space_factories(model, q)}
+    hold = Constant(model.frame_position(q))
+    factories = {**joint_space_controllers(model, reference), **task_space_controllers(model, hold, [-1.0, 0.0, 0.0])}
+    factories["computed_torque (reference evaluated)"] = lambda: ComputedTorque(model, reference, kp=100.0, kd=20.0)
     controllers = {name: make() for name, make in factories.items()}
     minimal = minimal_factories(model, reference, controllers)
+    minimal["computed_torque (reference evaluated)"] = minimal["computed_torque"]
     timed: dict[str, Callable[[], object]] = {"pinocchio_rnea": lambda: pin.rnea(pin_model, pin_data, q, v, a)}
+    # Increasing times on the trajectory, one per call (stateful controllers reject going back
+    # in time), handed to prepare() first as the simulator hands it a run's control instants.
+    count = args.calls * (args.repeats + 2) + 10
+    times = np.arange(count) * (reference.t_end / count)
     for name, controller in controllers.items():
+        prepare = getattr(controller, "prepare", None)  # the joint-space controllers have it
+        if prepare is not None and "evaluated" not in name:
+            prepare(times)
         controller.reset(0.0, measurement)
-        # Increasing times that stay on the trajectory for every call (stateful controllers
-        # reject going back in time).
-        step = reference.t_end / (args.calls * (args.repeats + 2))
-        clock, minimal_clock = itertools.count(0.0, step), itertools.count(0.0, step)
+        clock, minimal_clock = iter(times.tolist()), iter(times.tolist())
         timed[f"{name}.update"] = lambda c=controller, k=clock: c.update(next(k), measurement)
         law = minimal[name]
         timed[f"{name}.minimal"] = lambda f=law, k=minimal_clock: f(next(k), q, v, force)
     rows.update(interleaved_times(timed, args.calls, args.repeats))
     rnea_median = float(np.median(rows["pinocchio_rnea"]))
 
-    # Whole closed loop: 1 ms RK4 steps (4 ABA calls each) with computed torque at 1 kHz.
+    # Whole closed loop: 1 ms RK4 steps (4 ABA calls each) with computed torque at 1 kHz, with
+    # the compiled plant step (where installed) and with the Python one.
     plant = load_puma("true")
-    simulate = lambda: Simulator(plant, ComputedTorque(model, reference)).run(1.0, q0=reference.evaluate(0.0).position)  # noqa: E731
-    step_times = per_call_times(simulate, 1, max(3, args.repeats // 2)) / 1000.0
-    rows["simulator.step (rk4 + computed_torque)"] = step_times
+    start = reference.evaluate(0.0).position
+    for label, native in (("", None), (", Python step", False)):
+        simulator = Simulator(plant, ComputedTorque(model, reference), native=native)
+        step_times = per_call_times(lambda s=simulator: s.run(1.0, q0=start), 1, max(3, args.repeats // 2)) / 1000.0
+        rows[f"simulator.step (rk4 + computed_torque{label})"] = step_times
 
     print(f"{'what':45s} {'median [us]':>12s} {'p90 [us]':>10s} {'x RNEA':>8s} {'x minimal':>10s}")
     report = {}
@@ -189,10 +145,16 @@ def main() -> None:
         report[name] = entry
         to_minimal = f"{entry['ratio_to_minimal']:10.2f}" if "ratio_to_minimal" in entry else " " * 10
         print(f"{name:45s} {median * 1e6:12.2f} {p90 * 1e6:10.2f} {median / rnea_median:8.1f} {to_minimal}")
-    print(f"simulated seconds per wall second: {1e-3 / float(np.median(step_times)):.1f}")
+    loop = rows["simulator.step (rk4 + computed_torque)"]
+    print(f"simulated seconds per wall second: {1e-3 / float(np.median(loop)):.1f} ({native_status()})")
+    print(f"load average at the end: {os.getloadavg()}")
     if args.json:
         with open(args.json, "w") as handle:
-            json.dump(report, handle, indent=2)
+            json.dump(
+                {"load_average_at_end": list(os.getloadavg()), "plant_step": native_status(), **report},
+                handle,
+                indent=2,
+            )
 
 
 if __name__ == "__main__":

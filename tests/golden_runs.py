@@ -14,14 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from puma_control import load_puma
-from puma_control.controllers import (
-    ComputedTorque,
-    HybridForceMotion,
-    ParallelForceMotion,
-    SlidingAdaptive,
-    SlidingRobust,
-    TaskSpaceImpedance,
-)
+from puma_control.controllers import ComputedTorque, SlidingAdaptive, SlidingRobust
+from puma_control.controllers.report_settings import joint_space_controllers, task_space_controllers
 from puma_control.environment import SpringWall
 from puma_control.model.disturbance_bound import EndEffectorForceBound
 from puma_control.report.setups import report_joint_trajectory
@@ -40,7 +34,8 @@ def _joint_runs():
     reference = report_joint_trajectory()
     q0 = reference.evaluate(0.0).position + np.array([0.02, -0.01, 0.03])
     friction = JointFriction(np.full(3, 0.5), np.full(3, 1.0), np.full(3, -1.0), smoothing=1e-2)
-    yield "ct_rk4", Simulator(plant, ComputedTorque(model, reference)), q0
+    make = joint_space_controllers(model, reference)
+    yield "ct_rk4", Simulator(plant, make["computed_torque"]()), q0
     yield (
         "ct_euler_noise_friction",
         Simulator(
@@ -57,9 +52,9 @@ def _joint_runs():
         ),
         q0,
     )
-    yield "adaptive_base", Simulator(plant, SlidingAdaptive(model, reference, base_parameters=True)), q0
+    yield "adaptive_base", Simulator(plant, make["sliding_adaptive (base parameters)"]()), q0
     yield "adaptive_three_call", Simulator(plant, SlidingAdaptive(model, reference, regressor="three-call")), q0
-    yield "robust_constant", Simulator(plant, SlidingRobust(model, reference, np.array([80.0, 75.0, 350.0]))), q0
+    yield "robust_constant", Simulator(plant, make["sliding_robust (constant F)"]()), q0
     bound = EndEffectorForceBound(model, 200.0)
     yield (
         "robust_varying_matrices_desired",
@@ -81,49 +76,13 @@ def _task_runs():
     def wall():
         return [SpringWall(p0 + 0.01 * push, -push)]
 
-    yield (
-        "impedance_wall",
-        Simulator(plant, TaskSpaceImpedance(model, reference, [100.0, 1000.0, 1000.0], 50.0), environment=wall()),
-    )
-    yield (
-        "parallel_wall",
-        Simulator(
-            plant,
-            ParallelForceMotion(
-                model,
-                reference,
-                25.0,
-                inertia=20.0,
-                damping=50.0,
-                stiffness=500.0,
-                filter_inertia=20.0,
-                filter_damping=95.0,
-                force_direction=push,
-            ),
-            environment=wall(),
-        ),
-    )
-    yield (
-        "hybrid_wall",
-        Simulator(
-            plant,
-            HybridForceMotion(
-                model,
-                reference,
-                25.0,
-                position_selection=[1, 1, 0],
-                force_selection=[0, 0, 1],
-                rotation=[[0, 0, -1], [-1, 0, 0], [0, 1, 0]],
-                kp=500.0,
-                kd=50.0,
-                kf=3.0,
-                kdf=100.0,
-                ki=5.0,
-                force_direction=push,
-            ),
-            environment=wall(),
-        ),
-    )
+    make = task_space_controllers(model, reference, push, kf=3.0, kdf=100.0, ki=5.0)
+    for name, controller in (
+        ("impedance_wall", "impedance"),
+        ("parallel_wall", "parallel_force"),
+        ("hybrid_wall", "hybrid_force"),
+    ):
+        yield name, Simulator(plant, make[controller](), environment=wall())
 
 
 def golden_runs():

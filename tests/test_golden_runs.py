@@ -19,9 +19,13 @@ SAME_NUMBERS_ATOL = 1e-12
 """Absolute floor for entries that are zero or nearly so."""
 
 
-@pytest.fixture(scope="module")
-def today():
-    return flatten(golden_runs())
+@pytest.fixture(scope="module", params=["compiled step where it applies", "Python step"])
+def today(request):
+    """Today's runs, with the compiled plant step (if installed) and with the Python step."""
+    with pytest.MonkeyPatch.context() as patch:
+        if request.param == "Python step":
+            patch.setenv("PUMA_CONTROL_NATIVE", "0")
+        return flatten(golden_runs())
 
 
 def test_every_controller_reproduces_the_stored_runs(today):

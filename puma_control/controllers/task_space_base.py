@@ -168,8 +168,6 @@ class TaskSpaceBase:
         self._sigma_min = np.nan
 
     def _task_state(self, q: np.ndarray, v: np.ndarray) -> TaskState:
-        q = as_vector(q, self.model.nq, "measurement.q")
-        v = as_vector(v, self.model.nv, "measurement.v")
         model = self._model
         q, v = as_vector(q, model.nq, "measurement.q"), as_vector(v, model.nv, "measurement.v")
         dynamics = task_space_dynamics(
