@@ -6,6 +6,7 @@ draws its points from them (points, seeds and ids as in :mod:`puma_control.sweep
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -16,8 +17,25 @@ from puma_control.errors import InvalidInputError
 from puma_control.sweeps.design import Point, Value, check_parameter_names, check_seed, plain_value, point_seed
 
 
+class Distribution(ABC):
+    """A parameter's distribution: :meth:`draw` gives seeded samples."""
+
+    def draw(self, rng: np.random.Generator, size: int) -> list[Value]:
+        """``size`` samples, as plain Python values.
+
+        Args:
+            rng: Generator to draw from.
+            size: Number of samples.
+        """
+        return self._sample(rng, size)
+
+    @abstractmethod
+    def _sample(self, rng: np.random.Generator, size: int) -> list[Value]:
+        """``size`` samples (the distribution's own law)."""
+
+
 @dataclass(frozen=True)
-class Uniform:
+class Uniform(Distribution):
     """Uniform distribution on ``[low, high]`` (in the parameter's unit).
 
     Attributes:
@@ -28,18 +46,12 @@ class Uniform:
     low: float
     high: float
 
-    def draw(self, rng: np.random.Generator, size: int) -> list[Value]:
-        """``size`` samples.
-
-        Args:
-            rng: Generator to draw from.
-            size: Number of samples.
-        """
+    def _sample(self, rng: np.random.Generator, size: int) -> list[Value]:
         return rng.uniform(self.low, self.high, size).tolist()
 
 
 @dataclass(frozen=True)
-class LogUniform:
+class LogUniform(Distribution):
     """Log-uniform distribution on ``[low, high]``, both > 0 (for gains spanning decades).
 
     Attributes:
@@ -50,18 +62,12 @@ class LogUniform:
     low: float
     high: float
 
-    def draw(self, rng: np.random.Generator, size: int) -> list[Value]:
-        """``size`` samples.
-
-        Args:
-            rng: Generator to draw from.
-            size: Number of samples.
-        """
+    def _sample(self, rng: np.random.Generator, size: int) -> list[Value]:
         return np.exp(rng.uniform(math.log(self.low), math.log(self.high), size)).tolist()
 
 
 @dataclass(frozen=True)
-class IntegerRange:
+class IntegerRange(Distribution):
     """Uniform integers in ``[low, high]`` (both included).
 
     Attributes:
@@ -72,18 +78,12 @@ class IntegerRange:
     low: int
     high: int
 
-    def draw(self, rng: np.random.Generator, size: int) -> list[Value]:
-        """``size`` samples.
-
-        Args:
-            rng: Generator to draw from.
-            size: Number of samples.
-        """
+    def _sample(self, rng: np.random.Generator, size: int) -> list[Value]:
         return [int(v) for v in rng.integers(self.low, self.high, size, endpoint=True)]
 
 
 @dataclass(frozen=True)
-class Choice:
+class Choice(Distribution):
     """Uniform choice among ``options`` (numbers or strings).
 
     Attributes:
@@ -92,17 +92,8 @@ class Choice:
 
     options: tuple[Value, ...]
 
-    def draw(self, rng: np.random.Generator, size: int) -> list[Value]:
-        """``size`` samples.
-
-        Args:
-            rng: Generator to draw from.
-            size: Number of samples.
-        """
+    def _sample(self, rng: np.random.Generator, size: int) -> list[Value]:
         return [self.options[int(i)] for i in rng.integers(0, len(self.options), size)]
-
-
-Distribution = Uniform | LogUniform | IntegerRange | Choice
 
 
 def check_distribution(name: str, dist: object) -> None:
