@@ -38,8 +38,8 @@ contents) takes about 1 s and the first command-line case, which imports the com
 modules, about 1.5 s."""
 
 REMEDY_VERBS = frozenset(
-    "add call check choose connect correct draw fix give install load lock lower merge move name pass raise "
-    "put remove rename run save select simulate split start swap use write".split()
+    "add call check choose connect correct draw fix give install keep load lock lower merge move name pass raise "
+    "put remove rename return run save select simulate split start swap use wrap write".split()
 )
 """The verbs a message's what-to-do clause may start with (imperatives a user can act on)."""
 

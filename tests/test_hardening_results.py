@@ -375,6 +375,15 @@ CASES = [
         remedy="choose another path",
     ),
     Case(
+        "save of metadata holding a Python object",
+        lambda p: SimulationResult(
+            **{k: v for k, v in valid_arrays().items() if "." not in k}, metadata={"controller": object()}
+        ).save(p / "run.npz"),
+        ResultFileError,
+        "is not JSON-compatible",
+        remedy="keep numbers, strings, lists, dicts and arrays in metadata",
+    ),
+    Case(
         "NaN time in a saved file",
         load(lambda p: npz(p, t=np.array([0.0, 1e-3, np.nan, 3e-3, 4e-3]))),
         ResultFileError,

@@ -102,7 +102,7 @@ def gain_matrix(
         except (TypeError, ValueError):
             array = None
         if array is None:
-            raise GainError(f"{name} must be a matrix of real numbers, got {value!r}")
+            raise GainError(f"{name} must be a matrix of real numbers, got {value!r}; pass numbers")
         if array.shape != (size, size):
             raise GainError(
                 f"{name} has shape {array.shape}; pass a scalar, a vector of {size} or a {size}x{size} matrix"
@@ -149,7 +149,7 @@ def elapsed(previous: float | None, t: float) -> float:
             controller was never reset.
     """
     if previous is None:
-        raise InvalidInputError("the controller was not reset: call reset(t0, measurement) before update")
+        raise InvalidInputError("the controller was not reset; call reset(t0, measurement) before update")
     dt = float(t) - previous
     if dt < 0.0:
         raise InvalidInputError(

@@ -170,7 +170,7 @@ def apparent_mass(model: RobotModel, q0: np.ndarray, direction: object, frame: s
     n = as_vector(direction, 3, "direction")
     length = float(np.linalg.norm(n))
     if length == 0.0:
-        raise InvalidInputError("direction must be a non-zero vector (3,)")
+        raise InvalidInputError("direction must be a non-zero vector (3,); give the direction of the motion or force")
     n = n / length
     q0 = as_vector(q0, model.nq, "q0")
     jacobian = model.frame_jacobian(q0, frame)[:3]

@@ -79,14 +79,16 @@ class PoseImpedance:
         singular_damping: float = 0.1,
     ) -> None:
         if model.nv < 6:
-            raise InvalidInputError(f"a full-pose task needs at least 6 joints, the model has {model.nv}")
+            raise InvalidInputError(
+                f"a full-pose task needs at least 6 joints, the model has {model.nv}; use TaskSpaceImpedance (position only)"
+            )
         self.model = model
         self.task = "pose"
         self.frame = model.ee_frame if frame is None else frame
         self.reference = as_task_reference(reference)
         self.orientation = as_matrix(orientation, (3, 3), "orientation")
         if not np.allclose(self.orientation.T @ self.orientation, np.eye(3), atol=1e-9):
-            raise InvalidInputError("orientation must be a rotation matrix (R^T R = I)")
+            raise InvalidInputError("orientation must be a rotation matrix (R^T R = I); pass an orthonormal 3x3 matrix")
         self.stiffness = np.zeros((6, 6))
         self.damping = np.zeros((6, 6))
         self.stiffness[:3, :3] = gain_matrix(stiffness, 3, "stiffness")

@@ -127,7 +127,9 @@ class WithPosture:
     def __init__(self, controller: object, posture: PostureTask | None = None) -> None:
         for name in ("model", "frame", "singular_threshold", "singular_damping", "update", "reset"):
             if not hasattr(controller, name):
-                raise InvalidInputError(f"{type(controller).__name__} is not a task-space controller (no {name!r})")
+                raise InvalidInputError(
+                    f"{type(controller).__name__} is not a task-space controller (no {name!r}); wrap a task-space controller"
+                )
         self.controller = controller
         self.model: RobotModel = controller.model  # type: ignore[attr-defined]
         self.posture = posture if posture is not None else PostureTask()

@@ -151,7 +151,7 @@ class SlidingRobust(JointSpaceController):
         values = np.asarray(values, dtype=np.float64)
         if values.shape != (self.model.nv,) or not np.isfinite(values).all() or (values < 0).any():
             raise InvalidInputError(
-                f"the bound must return finite values >= 0 of shape ({self.model.nv},), got {values}"
+                f"the bound must return finite values >= 0 of shape ({self.model.nv},), got {values}; fix the bound function"
             )
         return values
 

@@ -80,11 +80,13 @@ def force_reference(desired_force: ProfileLike, direction: object = None) -> Cal
     if shape is None:  # a plain callable: look at one value
         shape = np.shape(profile(0.0))
         if shape not in ((), (3,)):
-            raise InvalidInputError(f"desired_force must return a number or a (3,) force in [N], got shape {shape}")
+            raise InvalidInputError(
+                f"desired_force must return a number or a (3,) force in [N], got shape {shape}; return one of those"
+            )
     if shape == ():
         if direction is None:
             raise InvalidInputError(
-                "a scalar desired_force needs direction=: the world-axes direction the tool pushes (into the wall)"
+                "a scalar desired_force needs a direction; pass direction=, the world-axes direction the tool pushes (into the wall)"
             )
         axis = as_vector(direction, 3, "direction")
         length = float(np.linalg.norm(axis))
@@ -157,7 +159,9 @@ class TaskSpaceBase:
         singular_damping: float = 0.1,
     ) -> None:
         if model.nv < TASK_DIM:
-            raise InvalidInputError(f"a position task needs at least {TASK_DIM} joints, the model has {model.nv}")
+            raise InvalidInputError(
+                f"a position task needs at least {TASK_DIM} joints, the model has {model.nv}; use a joint-space controller"
+            )
         self.model = model
         self._model = without_input_checks(model)  # _task_state checks q and v once
         self.frame = model.ee_frame if frame is None else frame

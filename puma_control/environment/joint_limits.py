@@ -61,7 +61,9 @@ def limited_joints(model: RobotModel) -> tuple[list[str], np.ndarray, np.ndarray
     elif model.nq == model.nv:
         rows = [(name, i, i) for i, name in enumerate(model.joint_names)]
     else:
-        raise InvalidInputError(f"cannot map the joints of {model.name!r} (nq != nv) to their limits")
+        raise InvalidInputError(
+            f"cannot map the joints of {model.name!r} (nq != nv) to their limits; pass joint_limits=None"
+        )
     rows = [row for row in rows if np.isfinite(lower_all[row[1]]) and np.isfinite(upper_all[row[1]])]
     q_index = np.array([row[1] for row in rows], dtype=int)
     v_index = np.array([row[2] for row in rows], dtype=int)

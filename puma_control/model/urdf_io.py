@@ -67,10 +67,12 @@ def write_model_urdf(pin_model: pin.Model, metadata: Mapping[str, Any], path: st
 
     source = metadata.get("urdf")
     if not source:
-        raise UnsupportedOperationError("this model was not built from a URDF file, so there is no file to rewrite")
+        raise UnsupportedOperationError(
+            "this model was not built from a URDF file, so there is no file to rewrite; load it with PinocchioModel.from_urdf"
+        )
     if metadata.get("locked_joints"):
         raise UnsupportedOperationError(
-            "a model with locked joints cannot be written as URDF: write the full model "
+            "a model with locked joints cannot be written as URDF; write the full model "
             "(for example load_puma(wrist='free').with_payload(...)) and lock the joints when loading it"
         )
     urdf = yourdfpy.URDF.load(str(source), build_scene_graph=False, load_meshes=False)

@@ -82,7 +82,8 @@ def load_arm(name: str) -> PinocchioModel:
         model = load_example_robot(entry.source, ee_frame=entry.frame, locked_joints=entry.locked or None)
     if model.nv != len(entry.start):
         raise ModelError(
-            f"the catalogue's start pose of {name!r} has {len(entry.start)} angles, the model nv={model.nv}"
+            f"the catalogue's start pose of {name!r} has {len(entry.start)} angles, the model nv={model.nv}; "
+            "correct the catalogue entry"
         )
     model.name = name
     model.named_configurations["start"] = model.integrate(model.neutral(), np.array(entry.start))

@@ -22,7 +22,9 @@ def load_example_robot(
     try:
         import example_robot_data as erd
     except ImportError as exc:  # pragma: no cover - it is a runtime dependency
-        raise MissingDependencyError("example robots need `pip install example-robot-data-loaders`") from exc
+        raise MissingDependencyError(
+            "example robots need example-robot-data; install it: pip install example-robot-data-loaders"
+        ) from exc
     loaders = erd.robots_loader.ROBOTS
     if name not in loaders:
         raise unknown_name("example robot", name, sorted(loaders))

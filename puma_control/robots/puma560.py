@@ -88,7 +88,7 @@ def puma_configuration(name: str, dof: int = 3) -> np.ndarray:
     if name not in NAMED_CONFIGURATIONS:
         raise unknown_name("configuration", name, list(NAMED_CONFIGURATIONS))
     if dof not in (3, 6):
-        raise ModelError(f"dof must be 3 (wrist locked) or 6, got {dof}")
+        raise ModelError(f"dof must be 3 (wrist locked) or 6, got {dof}; pass 3 or 6")
     return np.array(NAMED_CONFIGURATIONS[name][:dof])
 
 

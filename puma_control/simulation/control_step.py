@@ -42,7 +42,8 @@ def control_torques(simulator: Simulator, k: int, t: float, measurement: Measure
         tau_command = np.asarray(tau_command, dtype=np.float64)
     if tau_command.shape != (n,):
         raise InvalidInputError(
-            f"{type(controller).__name__}.update returned shape {tau_command.shape}, expected ({n},)"
+            f"{type(controller).__name__}.update returned shape {tau_command.shape}, expected ({n},); "
+            "return one torque per joint"
         )
     if not math.isfinite(tau_command.dot(tau_command)) and not np.isfinite(tau_command).all():
         raise diverged_error(

@@ -117,12 +117,18 @@ class SimulationResult:
             The file written.
 
         Raises:
-            ResultFileError: The file cannot be written (a folder in the way, no permission).
+            ResultFileError: The file cannot be written (a folder in the way, no permission), or
+                the metadata holds something JSON cannot write (nothing is written then).
         """
         out = Path(path)
         if out.suffix != ".npz":
             out = out.with_suffix(out.suffix + ".npz") if out.suffix else out.with_suffix(".npz")
-        header = json.dumps({"format": RESULT_FORMAT, "metadata": self.metadata}, default=_json_default)
+        try:
+            header = json.dumps({"format": RESULT_FORMAT, "metadata": self.metadata}, default=_json_default)
+        except (TypeError, ValueError) as exc:  # an object in the metadata, or a reference cycle
+            raise ResultFileError(
+                f"cannot write result {out}: {exc}; keep numbers, strings, lists, dicts and arrays in metadata"
+            ) from exc
         try:
             out.parent.mkdir(parents=True, exist_ok=True)
             arrays: dict[str, Any] = {"__header__": np.array(header), **self.to_dict()}

@@ -21,7 +21,7 @@ def as_signal_vector(value: object, name: str) -> np.ndarray:
     try:
         array = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"{name} must be a 1-D numeric array: {exc}") from None
+        raise InvalidInputError(f"{name} must be a 1-D numeric array: {exc}; pass numbers, one per dimension") from None
     if array.ndim != 1 or array.size == 0:
         raise InvalidInputError(
             f"{name} must be a non-empty 1-D array with one value per dimension, got shape "
@@ -66,7 +66,7 @@ def as_time(t: object) -> float:
             f"t must be a scalar time in [s], got {type(t).__name__} {t!r}; for an array of times use sample(t)"
         )
     if not math.isfinite(value):
-        raise InvalidInputError(f"t must be finite, got {value}")
+        raise InvalidInputError(f"t must be finite, got {value}; pass a finite time in [s]")
     return value
 
 
@@ -75,7 +75,7 @@ def as_time_array(t: object) -> np.ndarray:
     try:
         array = np.asarray(t, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"t must be a 1-D numeric array of times in [s]: {exc}") from None
+        raise InvalidInputError(f"t must be a 1-D numeric array of times in [s]: {exc}; pass numbers") from None
     if array.ndim != 1:
         raise InvalidInputError(
             f"t must be a 1-D array of times in [s], got shape {array.shape}; "
@@ -83,7 +83,7 @@ def as_time_array(t: object) -> np.ndarray:
         )
     if not np.isfinite(array).all():
         bad = np.flatnonzero(~np.isfinite(array)).tolist()
-        raise InvalidInputError(f"t contains NaN or inf at index {bad}")
+        raise InvalidInputError(f"t contains NaN or inf at index {bad}; pass finite times")
     return array
 
 

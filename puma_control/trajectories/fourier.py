@@ -60,7 +60,8 @@ class FourierSeries(TrajectoryBase):
         self._cosine = _coefficients(cosine, n, "cosine")
         if self._sine.shape != self._cosine.shape:
             raise InvalidInputError(
-                f"sine and cosine coefficients must have the same shape, got {self._sine.shape} and {self._cosine.shape}"
+                f"sine and cosine coefficients must have the same shape, got {self._sine.shape} and {self._cosine.shape}; "
+                "pad the shorter with zeros"
             )
         self._frequency = as_positive_scalar(frequency, "frequency")
         self._dim = n
@@ -133,9 +134,11 @@ def _coefficients(value: ArrayLike, rows: int, name: str) -> np.ndarray:
     try:
         array = np.array(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"{name} coefficients must be numeric: {exc}") from None
+        raise InvalidInputError(f"{name} coefficients must be numeric: {exc}; pass numbers") from None
     if array.ndim != 2 or array.shape[0] != rows or array.shape[1] < 1:
-        raise InvalidInputError(f"{name} coefficients must have shape ({rows}, L) with L >= 1, got {array.shape}")
+        raise InvalidInputError(
+            f"{name} coefficients must have shape ({rows}, L) with L >= 1, got {array.shape}; pass one row per joint"
+        )
     if not np.isfinite(array).all():
-        raise InvalidInputError(f"{name} coefficients contain NaN or inf")
+        raise InvalidInputError(f"{name} coefficients contain NaN or inf; pass finite coefficients")
     return array

@@ -24,13 +24,13 @@ def as_profile_value(value: object, name: str) -> np.ndarray:
     try:
         array = np.array(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"{name} must be a number or a 1-D numeric array: {exc}") from None
+        raise InvalidInputError(f"{name} must be a number or a 1-D numeric array: {exc}; pass numbers") from None
     if array.ndim > 1 or (array.ndim == 1 and array.size == 0):
         raise InvalidInputError(
-            f"{name} must be a number or a non-empty 1-D array (a force (3,) or a wrench (6,)), got shape {array.shape}"
+            f"{name} must be a number or a non-empty 1-D array, got shape {array.shape}; pass a number, a force (3,) or a wrench (6,)"
         )
     if not np.isfinite(array).all():
-        raise InvalidInputError(f"{name} contains NaN or inf: {array}")
+        raise InvalidInputError(f"{name} contains NaN or inf: {array}; pass finite values")
     return array
 
 
@@ -44,7 +44,9 @@ def common_shape(values: list[np.ndarray], names: list[str]) -> tuple[int, ...]:
     shapes = {v.shape for v in values if v.ndim == 1}
     if len(shapes) > 1:
         described = ", ".join(f"{n} {v.shape}" for n, v in zip(names, values, strict=False))
-        raise InvalidInputError(f"profile values must all have the same shape, got {described}")
+        raise InvalidInputError(
+            f"profile values must all have the same shape, got {described}; give every value the same shape"
+        )
     return shapes.pop() if shapes else ()
 
 

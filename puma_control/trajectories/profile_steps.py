@@ -44,21 +44,23 @@ class Steps(Profile):
         try:
             switch = np.array(times, dtype=np.float64)
         except (TypeError, ValueError) as exc:
-            raise InvalidInputError(f"times must be a 1-D array of times in [s]: {exc}") from None
+            raise InvalidInputError(f"times must be a 1-D array of times in [s]: {exc}; pass numbers") from None
         if switch.ndim != 1 or switch.size == 0:
-            raise InvalidInputError(f"times must be a non-empty 1-D array of times in [s], got shape {switch.shape}")
+            raise InvalidInputError(
+                f"times must be a non-empty 1-D array of times in [s], got shape {switch.shape}; pass a list of times"
+            )
         if not np.isfinite(switch).all():
-            raise InvalidInputError(f"times contains NaN or inf: {switch}")
+            raise InvalidInputError(f"times contains NaN or inf: {switch}; pass finite times")
         if np.any(np.diff(switch) <= 0.0):
-            raise InvalidInputError(f"times must be strictly increasing (sort them and merge duplicates), got {switch}")
+            raise InvalidInputError(f"times must be strictly increasing, got {switch}; sort them and merge duplicates")
         try:
             levels = np.array(values, dtype=np.float64)
         except (TypeError, ValueError) as exc:
-            raise InvalidInputError(f"values must be numeric, one per switching time: {exc}") from None
+            raise InvalidInputError(f"values must be numeric, one per switching time: {exc}; pass numbers") from None
         if levels.ndim not in (1, 2) or levels.shape[0] != switch.size:
             raise InvalidInputError(
                 f"values must have shape ({switch.size},) or ({switch.size}, n), one per switching time, "
-                f"got shape {levels.shape}"
+                f"got shape {levels.shape}; give one value per switching time"
             )
         items = [as_profile_value(level, f"values[{i}]") for i, level in enumerate(levels)]
         first = as_profile_value(initial, "initial")

@@ -182,9 +182,11 @@ def as_profile(
         try:
             profile = Constant(value)  # type: ignore[arg-type]
         except InvalidInputError as exc:
-            raise InvalidInputError(f"{name}: {exc}") from None
+            raise InvalidInputError(
+                f"{name}: {exc}" if "; " in str(exc) else f"{name}: {exc}; pass a valid profile"
+            ) from None
     if shapes is not None and profile.shape not in shapes:  # type: ignore[attr-defined]
         wanted = " or ".join("a number" if s == () else f"shape {s}" for s in shapes)
         got = "a number" if profile.shape == () else f"shape {profile.shape}"  # type: ignore[attr-defined]
-        raise InvalidInputError(f"{name} must give {wanted}, got {got}")
+        raise InvalidInputError(f"{name} must give {wanted}, got {got}; pass a profile that gives {wanted}")
     return profile

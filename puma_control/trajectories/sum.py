@@ -30,7 +30,7 @@ class Sum(TrajectoryBase):
                 dimensions.
         """
         if not terms:
-            raise InvalidInputError("Sum needs at least one trajectory, got none")
+            raise InvalidInputError("Sum needs at least one trajectory, got none; pass one or more")
         for index, term in enumerate(terms):
             if not isinstance(term, Trajectory):
                 raise InvalidInputError(
@@ -39,7 +39,9 @@ class Sum(TrajectoryBase):
                 )
         dims = [term.dim for term in terms]
         if len(set(dims)) != 1:
-            raise InvalidInputError(f"all terms of Sum must have the same dim, got dims {dims}")
+            raise InvalidInputError(
+                f"all terms of Sum must have the same dim, got dims {dims}; pass terms of one dimension"
+            )
         self._terms = tuple(terms)
         self._dim = dims[0]
         moving = [term for term in terms if term.duration > 0.0] or list(terms)

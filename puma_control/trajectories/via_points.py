@@ -92,15 +92,17 @@ class QuinticViaPoints(PiecewiseQuintic):
             times_array = np.asarray(times, dtype=np.float64)
             positions_array = np.asarray(positions, dtype=np.float64)
         except (TypeError, ValueError) as exc:
-            raise InvalidInputError(f"times and positions must be numeric arrays: {exc}") from None
+            raise InvalidInputError(f"times and positions must be numeric arrays: {exc}; pass numbers") from None
         if times_array.ndim != 1 or times_array.size < 2:
             raise InvalidInputError(
-                f"times must be a 1-D array of at least 2 times in [s], got shape {times_array.shape}"
+                f"times must be a 1-D array of at least 2 times in [s], got shape {times_array.shape}; pass two or more"
             )
         m = times_array.size
         shape = positions_array.shape
         if len(shape) != 2 or shape[0] != m or shape[1] == 0:
-            raise InvalidInputError(f"positions must have shape ({m}, n), one row per time, got shape {shape}")
+            raise InvalidInputError(
+                f"positions must have shape ({m}, n), one row per time, got shape {shape}; give one row per time"
+            )
         times_array = as_matrix(times_array[None, :], (1, m), "times")[0].copy()
         positions_array = as_matrix(positions_array, shape, "positions").copy()
         steps = np.diff(times_array)

@@ -51,9 +51,9 @@ def frame_points(
     if len(points) == 0 or not np.isfinite(points).all():
         raise InvalidInputError("frame_points needs at least one finite point of shape (3,); pass finite points")
     if not 0.0 < fill <= 1.0:
-        raise InvalidInputError(f"fill must be in (0, 1], got {fill}")
+        raise InvalidInputError(f"fill must be in (0, 1], got {fill}; pass a share of the view such as 0.9")
     if not margin > 0.0:
-        raise InvalidInputError(f"margin must be positive, got {margin} m")
+        raise InvalidInputError(f"margin must be positive, got {margin} m; pass a margin > 0 in [m]")
     direction = np.asarray(direction, dtype=np.float64)
     direction = direction / np.linalg.norm(direction)
     target = 0.5 * (points.min(axis=0) + points.max(axis=0))

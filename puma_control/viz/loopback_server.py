@@ -53,7 +53,9 @@ def _serve() -> None:  # pragma: no cover - runs in the server subprocess
 def _value(line: bytes, key: str) -> str:
     text = line.decode("utf-8").strip()
     if not text.startswith(key + "="):
-        raise MissingDependencyError(f"the Meshcat server printed {text!r} instead of its {key}")
+        raise MissingDependencyError(
+            f"the Meshcat server printed {text!r} instead of its {key}; check the meshcat installation"
+        )
     return text[len(key) + 1 :]
 
 
@@ -88,7 +90,9 @@ def start_loopback_server() -> tuple[subprocess.Popen, str, str]:
         process.wait()
         errors.seek(0)
         message = errors.read().decode("utf-8", "replace").strip()[-2000:]
-        raise MissingDependencyError(f"the Meshcat server did not start: {message}") from None
+        raise MissingDependencyError(
+            f"the Meshcat server did not start: {message}; check the meshcat installation (pip install meshcat)"
+        ) from None
     finally:
         errors.close()
     atexit.register(stop_server, process)

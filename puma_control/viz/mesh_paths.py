@@ -108,7 +108,9 @@ def visual_models(urdf: str | Path, locked_joints: dict[str, float] | None = Non
         full = pin.buildModelFromXML(text)
         visual = pin.buildGeomFromUrdfString(full, text, pin.GeometryType.VISUAL)
     except (ValueError, RuntimeError) as exc:
-        raise URDFError(f"Pinocchio cannot build the visual model of {path}: {exc}") from exc
+        raise URDFError(
+            f"Pinocchio cannot build the visual model of {path}: {exc}; correct its <visual> elements"
+        ) from exc
     if locked_joints:
         reference = pin.neutral(full)
         ids = []

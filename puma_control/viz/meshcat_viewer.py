@@ -126,7 +126,7 @@ class MeshcatViewer(SceneDrawing):
         """Address of the live page, on this machine only (``http://127.0.0.1:.../static/``)."""
         if self._recorder is not None:
             raise UnsupportedOperationError(
-                "this viewer has no server: use notebook_view() or save_html(), or MeshcatViewer(model, live=True)"
+                "this viewer has no server, so no URL; use notebook_view() or save_html(), or MeshcatViewer(model, live=True)"
             )
         return self.viewer.url()
 

@@ -26,7 +26,9 @@ def tube_mesh(points: np.ndarray, radius: float, sides: int = 8) -> tuple[np.nda
     """
     points = np.asarray(points, dtype=np.float64)
     if points.ndim != 2 or points.shape[1] != 3 or not np.isfinite(points).all():
-        raise InvalidInputError(f"points must be finite with shape (N, 3), got shape {points.shape}")
+        raise InvalidInputError(
+            f"points must be finite with shape (N, 3), got shape {points.shape}; pass finite points in [m]"
+        )
     if len(points) > MAX_TUBE_POINTS:
         points = points[np.linspace(0, len(points) - 1, MAX_TUBE_POINTS).round().astype(int)]
     keep = np.concatenate(([True], np.linalg.norm(np.diff(points, axis=0), axis=1) > 1e-9))
