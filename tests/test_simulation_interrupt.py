@@ -34,6 +34,7 @@ from puma_control.errors import (
     SimulationInterruptedError,
 )
 from puma_control.simulation import Simulator
+from puma_control.simulation.native import native_available
 from puma_control.simulation.result import SimulationResult
 from puma_control.trajectories import Constant, MinimumJerk
 
@@ -65,10 +66,19 @@ class InterruptAt:
         return self.inner.update(t, measurement)
 
 
-def simulate(at: float | None, environment):
+def simulate(at: float | None, environment, native: bool | None = False):
     plant = load_puma()
-    simulator = Simulator(plant, InterruptAt(plant, at), dt=DT, environment=environment)
+    simulator = Simulator(plant, InterruptAt(plant, at), dt=DT, environment=environment, native=native)
     return simulator.run(1.0, Q0)
+
+
+LOOPS = {
+    "Python step": False,
+    "compiled step": pytest.param(
+        True, marks=pytest.mark.skipif(not native_available(), reason="the compiled plant step is not installed")
+    ),
+}
+"""The loop's implementations (:mod:`puma_control.simulation.native`): both must keep the rows."""
 
 
 ENVIRONMENTS = {
@@ -77,11 +87,14 @@ ENVIRONMENTS = {
 }
 
 
-@pytest.mark.parametrize("environment", list(ENVIRONMENTS))
-def test_a_keyboard_interrupt_at_half_a_second_keeps_the_rows_before_it(environment):
-    full = simulate(None, ENVIRONMENTS[environment]())
+@pytest.mark.parametrize(
+    ("environment", "native"),
+    [("no environment", LOOPS["Python step"]), ("no environment", LOOPS["compiled step"]), ("a disturbance", False)],
+)
+def test_a_keyboard_interrupt_at_half_a_second_keeps_the_rows_before_it(environment, native):
+    full = simulate(None, ENVIRONMENTS[environment](), native)
     try:  # a bare KeyboardInterrupt (the rows lost) must fail this test, not stop the session
-        simulate(INTERRUPT_AT, ENVIRONMENTS[environment]())
+        simulate(INTERRUPT_AT, ENVIRONMENTS[environment](), native)
     except KeyboardInterrupt as interrupt:
         error = interrupt
     else:
