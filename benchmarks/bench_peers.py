@@ -25,10 +25,15 @@ from importlib.metadata import PackageNotFoundError, version
 import numpy as np
 from peers import DT, drake_available, run_drake, run_floor, run_mujoco, run_ours, workloads
 
+from puma_control.simulation.native import native_available, native_status
+
 
 def contenders() -> dict:
     """Contender name -> ``run(workload, steps) -> q``, the optional ones if installed."""
-    out = {"ours": run_ours, "floor (numpy + Pinocchio)": run_floor}
+    out = {"ours": run_ours}
+    if native_available():
+        out["ours, Python plant step"] = lambda work, steps: run_ours(work, steps, native=False)
+    out["floor (numpy + Pinocchio)"] = run_floor
     try:
         import mujoco  # noqa: F401
 
@@ -63,6 +68,7 @@ def machine() -> dict[str, object]:
         "python": platform.python_version(),
         "system": platform.platform(),
         "load_average_at_start": list(os.getloadavg()),
+        "plant_step": native_status(),
         "packages": packages,
     }
 

@@ -90,11 +90,13 @@ def workloads() -> list[Workload]:
     ]
 
 
-def run_ours(work: Workload, steps: int) -> np.ndarray:
-    """puma-control: ``Simulator.run`` with ``ComputedTorque`` (RK4, full logging)."""
+def run_ours(work: Workload, steps: int, native: bool | None = None) -> np.ndarray:
+    """puma-control: ``Simulator.run`` with ``ComputedTorque`` (RK4, full logging), the
+    controller in Python; the plant step compiled where installed (``native=None``) or the
+    Python step (``native=False``)."""
     controller = ComputedTorque(work.plant, work.reference, kp=KP, kd=KD)
-    result = Simulator(work.plant, controller, dt=DT).run(steps * DT, q0=work.reference.evaluate(0.0).position)
-    return result.q
+    simulator = Simulator(work.plant, controller, dt=DT, native=native)
+    return simulator.run(steps * DT, q0=work.reference.evaluate(0.0).position).q
 
 
 def run_floor(work: Workload, steps: int) -> np.ndarray:

@@ -169,5 +169,5 @@ def test_the_status_line_names_the_active_step(monkeypatch):
     plant = ROBOTS["puma 3-DOF"]
     assert not Simulator(plant, _JointPD(plant.neutral())).uses_native_step
     monkeypatch.setattr(native, "_native", None)
-    assert native.native_status().startswith("plant step: pure Python (the compiled extension is not installed")
+    assert native.native_status().startswith("plant step: pure Python (the compiled extension is not installed;")
     assert native.native_plant(plant) is None

@@ -123,6 +123,8 @@ class PinocchioModel(PinocchioFrames, PinocchioInertials):
         return pin.nonLinearEffects(self._model, self._data, self._q(q), self._v(v))
 
     def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        if not self._check_inputs:  # a controller's update, after checking its measurement
+            return pin.rnea(self._model, self._data, q, v, a)
         return pin.rnea(self._model, self._data, self._q(q), self._v(v), self._v(a, "a"))
 
     def forward_dynamics(

@@ -16,6 +16,7 @@ step off.
 
 from __future__ import annotations
 
+import importlib.util
 import os
 from typing import Any
 
@@ -27,7 +28,11 @@ try:  # built only where a compiler was found at install time
     from puma_control import _native  # type: ignore[attr-defined]
 except ImportError as exc:  # pragma: no cover - depends on the installation
     _native = None
-    _IMPORT_ERROR: str | None = str(exc)
+    _IMPORT_ERROR: str | None = (
+        "it was not built at install time: no C++ compiler, or PUMA_CONTROL_BUILD_NATIVE=0"
+        if importlib.util.find_spec("puma_control._native") is None
+        else f"it does not load: {exc}"
+    )
 else:
     _IMPORT_ERROR = None
 
@@ -55,7 +60,7 @@ def native_available() -> bool:
 def native_status() -> str:
     """One line saying which plant step the simulator uses, and why."""
     if _native is None:
-        return f"plant step: pure Python (the compiled extension is not installed: {_IMPORT_ERROR})"
+        return f"plant step: pure Python (the compiled extension is not installed; {_IMPORT_ERROR})"
     if not native_available():
         return "plant step: pure Python (PUMA_CONTROL_NATIVE=0)"
     return "plant step: compiled (puma_control._native, RK4 and semi-implicit Euler on Pinocchio's algorithms)"
