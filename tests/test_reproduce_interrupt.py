@@ -35,6 +35,13 @@ def _group_members(pgid: int) -> list[int]:
     return members
 
 
+def _default_sigint() -> None:
+    """In the child before it runs: Ctrl-C does what it does in a terminal. A test run started
+    as a background job (``pytest &``) has SIGINT ignored, and its children would inherit
+    that: Python then installs no KeyboardInterrupt handler and SIGINT does nothing."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(out: Path) -> tuple[subprocess.Popen, list[str]]:
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     process = subprocess.Popen(
@@ -44,6 +51,7 @@ def _start(out: Path) -> tuple[subprocess.Popen, list[str]]:
         text=True,
         env=env,
         start_new_session=True,  # its own process group, as a terminal's foreground job
+        preexec_fn=_default_sigint,
     )
     lines = []
     deadline = time.monotonic() + START_TIMEOUT_S

@@ -130,6 +130,7 @@ def test_except_exception_does_not_swallow_the_interrupt():
 
 CHILD = textwrap.dedent(
     """
+    import signal
     import sys
     import numpy as np
     from puma_control import load_puma
@@ -138,6 +139,8 @@ CHILD = textwrap.dedent(
     from puma_control.simulation import Simulator
     from puma_control.trajectories import Constant
 
+    # Started from a background job, this process inherits SIGINT ignored; Ctrl-C is what it tests.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     plant = load_puma()
     q0 = np.array([0.0, -0.5, 0.5])
     simulator = Simulator(plant, ComputedTorque(plant, Constant(q0 + 0.2)), dt=1e-3)
