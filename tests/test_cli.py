@@ -19,3 +19,15 @@ def test_urdf_writes_the_generated_files(tmp_path, capsys):
     assert main(["urdf", "--out", str(tmp_path)]) == 0
     assert (tmp_path / "puma560.urdf").read_text() == puma_urdf_string("true")
     assert (tmp_path / "puma560_planar.urdf").read_text() == puma_urdf_string("planar")
+
+
+def test_output_piped_into_a_reader_that_stops_early_ends_quietly(tmp_path):
+    """``puma-control info | head -1``: the closed pipe ends the command without a traceback."""
+    import subprocess
+    import sys
+
+    command = f"{sys.executable} -m puma_control.cli info | head -1"
+    done = subprocess.run(command, shell=True, capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert done.stdout.startswith("puma-control"), done.stdout
+    assert "Traceback" not in done.stderr, done.stderr
+    assert "BrokenPipeError" not in done.stderr, done.stderr
