@@ -128,6 +128,20 @@ def survivor_diffs(work: Path, names: list[str]) -> dict[str, str]:
     return diffs
 
 
+EQUIVALENT = ROOT / "scripts" / "mutation_equivalent.md"
+_ENTRY = re.compile(r"^### `(?P<name>[\w.ǁ]+__mutmut_\d+)`\n+```diff\n(?P<diff>.*?)\n```", re.MULTILINE | re.DOTALL)
+
+
+def explained_mutants(text: str) -> dict[str, str]:
+    """Mutant name -> its recorded diff, from the entries of ``mutation_equivalent.md``.
+
+    Args:
+        text: The file's text: per mutant a ``### `name``` heading, a ``diff`` code block
+            with its changed lines, then why it is equivalent (or why it is left).
+    """
+    return {match["name"]: match["diff"].strip() for match in _ENTRY.finditer(text)}
+
+
 def _environment() -> dict[str, str]:
     """This process's environment without PYTHONPATH: the tests must import the mutated copy."""
     return {key: value for key, value in os.environ.items() if key != "PYTHONPATH"}
@@ -140,7 +154,42 @@ def _commit() -> str:
     return head.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
 
 
-def run_group(group: dict, jobs: int, keep: Path | None = None) -> dict:
+def _prepare_and_run(group: dict, work: Path, jobs: int, fresh: bool) -> tuple[int, str]:
+    """Copy the repository to ``work``, write mutmut's configuration and run it.
+
+    Args:
+        group: A group of ``mutation_groups.toml``.
+        work: The folder to run in.
+        jobs: mutmut's ``--max-children``.
+        fresh: Empty ``work`` first (a kept folder from an earlier run).
+
+    Returns:
+        mutmut's exit code and the end of its output.
+    """
+    if fresh:
+        shutil.rmtree(work, ignore_errors=True)
+        work.mkdir(parents=True)
+    _copy_repository(work)
+    (work / "mutation_commit.txt").write_text(_commit())
+    _fence_group(group, work)
+    # The whole package is copied (so the tests import the mutated copy, not an installed
+    # one); only the group's files are mutated.
+    lines = ["[mutmut]", "source_paths=", "    puma_control", "only_mutate="] + [f"    {p}" for p in group["source"]]
+    lines += ["pytest_add_cli_args_test_selection="] + [f"    {path}" for path in group["tests"]]
+    lines += ["also_copy=", "    urdf", "    tests", "pytest_add_cli_args=", "    -q", "    -x", "    -p"]
+    lines += ["    no:cacheprovider"]
+    (work / "setup.cfg").write_text("\n".join(lines) + "\n")
+    run = subprocess.run(
+        [sys.executable, "-m", "mutmut", "run", "--max-children", str(jobs)],
+        cwd=work,
+        capture_output=True,
+        text=True,
+        env=_environment(),
+    )
+    return run.returncode, run.stdout[-2000:] + run.stderr[-2000:]
+
+
+def run_group(group: dict, jobs: int, keep: Path | None = None, summarize_only: bool = False) -> dict:
     """Run mutmut on one group; return its counts, survivors and wall time.
 
     Args:
@@ -148,42 +197,21 @@ def run_group(group: dict, jobs: int, keep: Path | None = None) -> dict:
         jobs: mutmut's ``--max-children``.
         keep: folder to run in and keep (for ``mutmut show``/``apply`` afterwards); a temporary
             folder, removed at the end, when None.
+        summarize_only: Read the results of the run kept under ``keep`` again (after editing
+            ``mutation_equivalent.md``) instead of running mutmut.
     """
     missing = [path for path in group["source"] + group["tests"] if not (ROOT / path).exists()]
     if missing:
         raise SystemExit(f"group {group['name']!r} names files that do not exist: {missing}")
     started = time.monotonic()
+    if summarize_only and keep is None:
+        raise SystemExit("--summarize-only reads a run kept with --keep")
     with tempfile.TemporaryDirectory(prefix=f"mutation-{group['name']}-") as folder:
         work = Path(folder) if keep is None else keep / group["name"]
-        if keep is not None:
-            shutil.rmtree(work, ignore_errors=True)
-            work.mkdir(parents=True)
-        _copy_repository(work)
-        _fence_group(group, work)
-        # The whole package is copied (so the tests import the mutated copy, not an installed
-        # one); only the group's files are mutated.
-        lines = ["[mutmut]", "source_paths=", "    puma_control", "only_mutate="] + [
-            f"    {p}" for p in group["source"]
-        ]
-        lines += ["pytest_add_cli_args_test_selection="] + [f"    {path}" for path in group["tests"]]
-        lines += [
-            "also_copy=",
-            "    urdf",
-            "    tests",
-            "pytest_add_cli_args=",
-            "    -q",
-            "    -x",
-            "    -p",
-            "    no:cacheprovider",
-        ]
-        (work / "setup.cfg").write_text("\n".join(lines) + "\n")
-        run = subprocess.run(
-            [sys.executable, "-m", "mutmut", "run", "--max-children", str(jobs)],
-            cwd=work,
-            capture_output=True,
-            text=True,
-            env=_environment(),
-        )
+        if summarize_only:
+            exit_code, tail = 0, "(summarized again from the kept run)"
+        else:
+            exit_code, tail = _prepare_and_run(group, work, jobs, fresh=keep is not None)
         listing = subprocess.run(
             [sys.executable, "-m", "mutmut", "results", "--all", "true"],
             cwd=work,
@@ -198,23 +226,33 @@ def run_group(group: dict, jobs: int, keep: Path | None = None) -> dict:
                 statuses[name] = status.strip()
         survivors = sorted(name for name, status in statuses.items() if status in SURVIVED)
         diffs = survivor_diffs(work, survivors)
+        explained = explained_mutants(EQUIVALENT.read_text()) if EQUIVALENT.exists() else {}
         total = len(statuses)
         if total == 0:
-            raise SystemExit(
-                f"group {group['name']!r}: mutmut made no mutants:\n{run.stdout[-3000:]}{run.stderr[-3000:]}"
-            )
+            raise SystemExit(f"group {group['name']!r}: mutmut made no mutants:\n{tail}")
         killed = sum(status in KILLED for status in statuses.values())
+        equivalent = [name for name in survivors if explained.get(name) == diffs[name].strip()]
         return {
             "group": group["name"],
-            "commit": _commit(),
+            "commit": (work / "mutation_commit.txt").read_text(),
             "wall_time_s": round(time.monotonic() - started, 1),
             "mutants": total,
             "killed": killed,
             "kill_rate_percent": round(100.0 * killed / total, 1) if total else float("nan"),
+            # the same without the mutants explained as equivalent
+            "kill_rate_of_non_equivalent_percent": (
+                round(100.0 * killed / (total - len(equivalent)), 1) if total > len(equivalent) else float("nan")
+            ),
             "statuses": {s: sum(v == s for v in statuses.values()) for s in sorted(set(statuses.values()))},
             "survivors": diffs,
-            "mutmut_exit_code": run.returncode,
-            "mutmut_tail": run.stdout[-2000:] + run.stderr[-2000:],
+            # survivors explained in mutation_equivalent.md with the same diff; a recorded
+            # diff that no longer matches (the code moved) is not an explanation
+            "explained": sorted(equivalent),
+            "stale_explanations": sorted(
+                name for name in survivors if name in explained and explained[name] != diffs[name].strip()
+            ),
+            "mutmut_exit_code": exit_code,
+            "mutmut_tail": tail,
         }
 
 
@@ -225,21 +263,29 @@ def main() -> int:
     parser.add_argument("--jobs", type=int, default=1, help="parallel mutants (mutmut --max-children)")
     parser.add_argument("--out", default="mutation.json", help="JSON summary")
     parser.add_argument("--keep", type=Path, default=None, help="keep each group's mutmut folder under this folder")
+    parser.add_argument(
+        "--summarize-only", action="store_true", help="summarize the runs kept under --keep again, without running"
+    )
     args = parser.parse_args()
     groups = tomllib.loads((ROOT / "scripts" / "mutation_groups.toml").read_text())["group"]
     chosen = [g for g in groups if args.groups is None or g["name"] in args.groups]
     summaries = []
     for group in chosen:
-        summary = run_group(group, args.jobs, args.keep)
+        summary = run_group(group, args.jobs, args.keep, args.summarize_only)
         summaries.append(summary)
         print(
             f"{summary['group']}: {summary['killed']} of {summary['mutants']} killed "
-            f"({summary['kill_rate_percent']} %); {summary['statuses']}; "
+            f"({summary['kill_rate_percent']} %; {summary['kill_rate_of_non_equivalent_percent']} % of the "
+            f"{summary['mutants'] - len(summary['explained'])} not explained as equivalent); {summary['statuses']}; "
             f"{summary['wall_time_s']} s on {summary['commit']}",
             flush=True,
         )
-        for name in summary["survivors"]:
-            print(f"  survived: {name}")
+        for name, diff in summary["survivors"].items():
+            if name not in summary["explained"]:
+                stale = (
+                    " (its entry in mutation_equivalent.md is stale)" if name in summary["stale_explanations"] else ""
+                )
+                print(f"  survived{stale}: {name}\n    " + diff.replace("\n", "\n    "))
     Path(args.out).write_text(json.dumps(summaries, indent=2))
     return 0
 

@@ -54,11 +54,18 @@ def test_rms_of_s_over_whole_periods_is_amplitude_over_sqrt2():
     ("t", "s", "phi", "message"),
     [
         (np.linspace(0, 1, 4), np.zeros(4), np.ones(1), "shape"),  # s is 1-D
-        (np.linspace(0, 1, 5), np.zeros((4, 2)), np.ones(2), "shape"),  # N != len(t)
-        (np.linspace(0, 1, 4), np.zeros((4, 2)), np.array([1.0, 0.0]), "phi must be > 0"),
-        (np.linspace(0, 1, 4), np.zeros((4, 2)), np.array([1.0, -1.0]), "phi must be > 0"),
+        (np.linspace(0, 1, 5), np.zeros((4, 2)), np.ones(2), r"got \(4, 2\) and t of shape \(5,\)"),
+        (np.linspace(0, 1, 4), np.zeros((4, 2)), np.array([1.0, 0.0]), "^phi must be > 0$"),
+        (np.linspace(0, 1, 4), np.zeros((4, 2)), np.array([1.0, -1.0]), "^phi must be > 0$"),
     ],
 )
 def test_bad_shapes_and_a_non_positive_layer_are_refused(t, s, phi, message):
     with pytest.raises(InvalidInputError, match=message):
         boundary_layer_statistics(t, s, phi)
+
+
+def test_integer_samples_do_not_wrap_around():
+    # |-128| in int8 arithmetic is -128, which would count as inside the layer
+    s = np.array([[-128], [-128]], dtype=np.int8)
+    stats = boundary_layer_statistics(np.array([0.0, 1.0]), s, np.array([1.0]))
+    assert np.isnan(stats.reach_time[0]) and stats.in_layer_fraction[0] == 0.0

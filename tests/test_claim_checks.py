@@ -341,3 +341,246 @@ def test_every_verdict_shows_our_value_and_its_condition_as_text(key):
     assert isinstance(verdict.condition, str) and verdict.condition.strip()
     assert isinstance(verdict.note, str)
     assert isinstance(verdict.passed, bool)
+
+
+# ----------------------------------------------------------------------------------------
+# Conditions at their edges: a strict "<" or ">" in the report's statement does not hold at
+# equality (values chosen exactly representable, so the edge is the edge)
+# ----------------------------------------------------------------------------------------
+
+
+def test_c01_at_the_edge():
+    from puma_control.report.studies.computed_torque import PERFECT_RMS_RAD
+
+    assert not passed("C01", **{"ct-matched": base("ct-matched", rms_error_joints_rad=PERFECT_RMS_RAD)})
+
+
+def test_c18_c19_c20_at_the_edges():
+    # expected 200 mm; |d - F/K| = 1 mm exactly is not "< 1 mm", short by 1 mm is not "more than"
+    assert not passed("C18", **wall(displacement_along_push_planar_mm=201.0))
+    assert not passed("C18", **wall(displacement_along_push_planar_mm=199.0))
+    assert not passed("C19", **wall(displacement_along_push_true_mm=199.0))
+    assert not passed("C20", **wall(z_displacement_payload_mm=-19.5, z_sag_expected_payload_mm=-20.0))
+
+
+def bound(ours, report):
+    return {
+        "robust-bound": base("robust-bound", constant_bound_joint_rad_per_s2=ours, report_bound_joint_rad_per_s2=report)
+    }
+
+
+def c08_note(ours, report) -> str:
+    return CLAIMS["C08"].check(Metrics(bound(ours, report))).note
+
+
+def test_c08_factor_and_order_deviations_at_their_edges():
+    # the report's F exactly 2x or 0.5x ours is not "more than 2x"
+    assert c08_note((100.0, 50.0, 400.0), (200.0, 100.0, 800.0)) == ""
+    assert c08_note((100.0, 50.0, 400.0), (50.0, 25.0, 200.0)) == ""
+    assert c08_note((100.0, 50.0, 400.0), (80.0, 40.0, 320.0)) == ""  # 0.8x: close
+    factor = c08_note((100.0, 50.0, 400.0), (250.0, 125.0, 1000.0))
+    assert factor == (
+        "deviation: the report's F is 2.5-2.5x ours (more than 2x): F scales with H^-1 J^T, and the report's "
+        "Simscape arm had less effective inertia than Corke's table"
+    )
+    # order of F1 and F2: ours F2 > F1 where the report has F1 > F2, both named
+    assert c08_note((50.0, 100.0, 400.0), (60.0, 50.0, 390.0)) == "ours has F2 > F1, the report the opposite"
+    assert c08_note((100.0, 50.0, 400.0), (50.0, 60.0, 390.0)) == "ours has F1 > F2, the report the opposite"
+    # equal F1 and F2 on either side are not "F1 > F2"
+    assert c08_note((50.0, 100.0, 400.0), (60.0, 60.0, 390.0)) == ""
+    assert c08_note((100.0, 100.0, 400.0), (50.0, 60.0, 390.0)) == ""
+    # both deviations, separated
+    both = c08_note((50.0, 100.0, 400.0), (300.0, 200.0, 1000.0))
+    assert both.endswith("Corke's table; ours has F2 > F1, the report the opposite")
+    # F3 equal to F1 is not "the largest"
+    assert not passed("C08", **bound((400.0, 100.0, 400.0), (254.0, 341.0, 1826.0)))
+
+
+def test_c08_a_report_value_per_joint_or_an_error():
+    with pytest.raises(ValueError):
+        CLAIMS["C08"].check(Metrics(bound((100.0, 50.0, 400.0), (254.0, 341.0))))
+
+
+def ct_pair(joint: tuple[float, float], cartesian: tuple[float, float]):
+    """ct-matched and ct-mismatched with the given (matched, mismatched) RMS joint and max Cartesian errors."""
+    return {
+        "ct-matched": base("ct-matched", rms_error_joints_rad=joint[0], max_error_cartesian_m=cartesian[0]),
+        "ct-mismatched": base("ct-mismatched", rms_error_joints_rad=joint[1], max_error_cartesian_m=cartesian[1]),
+    }
+
+
+def adaptive(**changes):
+    return {"adaptive-p1000": base("adaptive-p1000", **changes)}
+
+
+def varying(**changes):
+    return {"robust-varying-150": base("robust-varying-150", **changes)}
+
+
+EDGES = [
+    # (claim, metrics, passes): each condition at equality, exactly representable
+    ("C02", ct_pair((0.125, 1.25), (0.25, 5.0)), False),  # joint ratio exactly 10: not "> 10x"
+    ("C02", ct_pair((0.125, 2.5), (0.25, 2.5)), False),  # Cartesian ratio exactly 10
+    ("C02", ct_pair((0.125, 2.5), (0.25, 5.0)), True),
+    ("C03", adaptive(tracking__rms_error_joints_rad=0.5, ct__rms_error_joints_rad=0.5), False),
+    (
+        "C04",
+        {
+            **adaptive(tracking__rms_error_joints_rad=0.5),
+            "adaptive-p1": base("adaptive-p1", tracking__rms_error_joints_rad=0.5),
+        },
+        False,
+    ),
+    ("C05", adaptive(lyapunov_initial_J=1.0, lyapunov_final_J=0.0, lyapunov_max_rise_J=0.01), False),
+    ("C05", adaptive(lyapunov_initial_J=1.0, lyapunov_final_J=0.0, lyapunov_max_rise_J=0.0), True),
+    ("C06", adaptive(base_parameter_error_final_percent=1.0), False),
+    (
+        "C07",
+        {
+            "adaptive-payload": base(
+                "adaptive-payload", tracking__rms_error_joints_rad=0.5, ct__rms_error_joints_rad=0.5
+            )
+        },
+        False,
+    ),
+    ("C09", {"robust-bound": base("robust-bound", q1_relative_change_max_ratio=1e-9)}, False),
+    (
+        "C13",
+        varying(
+            table2_constant_rms_s_joint_rad_per_s=(1.0, 1.0, 1.0), table2_varying_rms_s_joint_rad_per_s=(0.5, 0.99, 0.5)
+        ),
+        False,
+    ),
+    (
+        "C13",
+        varying(
+            table2_constant_rms_s_joint_rad_per_s=(1.0, 1.0, 1.0), table2_varying_rms_s_joint_rad_per_s=(0.5, 0.98, 0.5)
+        ),
+        True,
+    ),
+    ("C15", varying(phi_over_s_above_10_joint3_percent=1.0), True),  # ">= 1 %"
+    ("C16", {"ct-disturbed-150": layer("ct-disturbed-150", (50.0, 100.0, 50.0))}, False),
+    (
+        "C17",
+        {
+            "ct-disturbed-150": base(
+                "ct-disturbed-150", tracking__rms_error_cartesian_m=0.5, robust__rms_error_cartesian_m=0.5
+            )
+        },
+        False,
+    ),
+    ("C22", step(overshoot_planar_20N_percent=6.0, overshoot_scalar_prediction_percent=5.0), False),
+    ("C22", step(overshoot_planar_20N_percent=4.0, overshoot_scalar_prediction_percent=5.0), False),
+    ("C23", step(overshoot_true_20N_percent=7.0, overshoot_planar_20N_percent=6.0), False),
+    (
+        "C24",
+        step(overshoot_linear_check_pose_planar_2N_percent=1.5, overshoot_linear_coupled_check_pose_percent=1.0),
+        False,
+    ),
+    (
+        "C24",
+        step(overshoot_linear_check_pose_planar_2N_percent=0.5, overshoot_linear_coupled_check_pose_percent=1.0),
+        False,
+    ),
+    ("C25", parallel(settling_time_step_s=(2.0, 3.0, 2.5)), True),  # "between 2 and 3 s", ends included
+    ("C25", parallel(settling_time_step_s=(2.0, 3.0, 3.25)), False),
+    ("C26", parallel(force_error_end_step_N=(0.1, 0.0, 5.0), in_contact_end_step_percent=(100.0, 100.0, 0.0)), False),
+    ("C26", parallel(force_error_end_step_N=(0.0, -0.1, 5.0), in_contact_end_step_percent=(100.0, 100.0, 0.0)), False),
+    (
+        "C27",
+        parallel(
+            flange_gap_to_wall_end_mm=0.0,
+            reference_inside_wall_end_mm=30.0,
+            joint_deviation_end_step_rad=(0.1, 0.1, 0.2),
+        ),
+        False,
+    ),
+    (
+        "C27",
+        parallel(
+            flange_gap_to_wall_end_mm=10.0,
+            reference_inside_wall_end_mm=0.0,
+            joint_deviation_end_step_rad=(0.1, 0.1, 0.2),
+        ),
+        False,
+    ),
+    (
+        "C27",
+        parallel(
+            flange_gap_to_wall_end_mm=10.0,
+            reference_inside_wall_end_mm=30.0,
+            joint_deviation_end_step_rad=(0.1, 0.2, 0.2),
+        ),
+        True,
+    ),
+    ("C29", hybrid(true_kdf0__force_peak_to_peak_N=2.0), False),
+    ("C30", hybrid(true_kdf0_undamped_ground__force_z_error_phase_deg=150.0), False),
+    ("C30", hybrid(true_kdf0_undamped_ground__force_z_error_phase_deg=160.0), True),
+    (
+        "C31",
+        hybrid(
+            true_kdf0__force_peak_to_peak_N=5.0,
+            true_kdf100__force_peak_to_peak_N=5.0,
+            true_kdf1000__force_peak_to_peak_N=1.0,
+        ),
+        False,
+    ),
+    (
+        "C31",
+        hybrid(
+            true_kdf0__force_peak_to_peak_N=5.0,
+            true_kdf100__force_peak_to_peak_N=1.0,
+            true_kdf1000__force_peak_to_peak_N=1.0,
+        ),
+        False,
+    ),
+    ("C33", hybrid(true_kdf100__steady_state_force_error_N=0.05, true_kdf1000__steady_state_force_error_N=1.0), False),
+    ("C33", hybrid(true_kdf100__steady_state_force_error_N=1.0, true_kdf1000__steady_state_force_error_N=-0.05), False),
+    ("C34", {"hybrid-kdf-sweep": base("hybrid-kdf-sweep", kdf_threshold_true_1ms_Ns_per_m=1000.0)}, True),
+    ("C34", {"hybrid-kdf-sweep": base("hybrid-kdf-sweep", kdf_threshold_true_1ms_Ns_per_m=2000.0)}, True),
+    ("C34", {"hybrid-kdf-sweep": base("hybrid-kdf-sweep", kdf_threshold_true_1ms_Ns_per_m=999.0)}, False),
+    (
+        "C35",
+        {**hybrid(true_kdf100__force_settling_time_s=1.5), **parallel(settling_time_step_s=(1.5, 1.0, 1.0))},
+        False,
+    ),
+    (
+        "C35",
+        {**hybrid(true_kdf100__force_settling_time_s=1.25), **parallel(settling_time_step_s=(1.5, 1.0, 1.0))},
+        True,
+    ),
+]
+
+
+@pytest.mark.parametrize(("key", "metrics", "passes"), EDGES, ids=[f"{key}-{i}" for i, (key, _, _) in enumerate(EDGES)])
+def test_conditions_at_their_edges(key, metrics, passes):
+    assert passed(key, **metrics) is passes
+
+
+def test_c28_rates_and_offset_at_their_edges():
+    rates = {"filter_speed_peak_step2_mm_per_s": 100.0, "filter_acceleration_peak_step2_mm_per_s2": 100.0}
+    held = {"filter_position_end_step2_mm": -13.5, "filter_acceleration_end_step2_mm_per_s2": 0.5, **rates}
+    assert not passed("C28", **parallel(filter_speed_end_step2_mm_per_s=1.0, **held))  # exactly 1 % of the peak
+    assert passed("C28", **parallel(filter_speed_end_step2_mm_per_s=0.5, **held))
+    speed = {"filter_position_end_step2_mm": -13.5, "filter_speed_end_step2_mm_per_s": 0.5, **rates}
+    assert not passed("C28", **parallel(filter_acceleration_end_step2_mm_per_s2=1.0, **speed))
+    small = {"filter_speed_end_step2_mm_per_s": 0.5, "filter_acceleration_end_step2_mm_per_s2": 0.5, **rates}
+    assert not passed("C28", **parallel(filter_position_end_step2_mm=0.1, **small))  # not "> 0.1 mm"
+    assert passed("C28", **parallel(filter_position_end_step2_mm=0.125, **small))
+
+
+def test_c32_engagement_exactly_one_control_period_after_contact():
+    from puma_control.report.studies.hybrid_force_claims import ENGAGEMENT_DELAY_S
+
+    run = hybrid(
+        true_kdf0__first_contact_s=0.5, true_kdf0__engaged_s=0.5 + ENGAGEMENT_DELAY_S, true_kdf0__engagements_count=1.0
+    )
+    assert passed("C32", **run)
+    late = hybrid(
+        true_kdf0__first_contact_s=0.5,
+        true_kdf0__engaged_s=0.5 + 2 * ENGAGEMENT_DELAY_S,
+        true_kdf0__engagements_count=1.0,
+    )
+    assert not passed("C32", **late)
+    never = hybrid(true_kdf0__first_contact_s=0.5, true_kdf0__engaged_s=0.5, true_kdf0__engagements_count=0.0)
+    assert not passed("C32", **never)

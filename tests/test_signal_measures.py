@@ -3,6 +3,8 @@ known in closed form."""
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -123,6 +125,9 @@ def test_time_fraction_on_two_samples_and_on_a_time_span_that_is_not_positive():
     assert time_fraction_above(np.array([0.0, 1.0, 3.0]), np.array([False, True, True])) == pytest.approx(2 / 3)
     assert np.isnan(time_fraction_above(np.array([0.0]), np.array([True])))
     assert np.isnan(time_fraction_above(np.array([1.0, 0.0]), np.array([True, True])))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a zero time span is NaN, not a division by zero
+        assert np.isnan(time_fraction_above(np.array([1.0, 1.0]), np.array([True, True])))
 
 
 def test_longest_interval_ends_at_the_first_sample_outside_or_at_the_last_sample():

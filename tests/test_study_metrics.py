@@ -207,8 +207,10 @@ class _RecordedAdaptive:
 
     def __init__(self, lyapunov: np.ndarray) -> None:
         self._lyapunov = lyapunov
+        self.asked: list[tuple] = []
 
     def lyapunov(self, result, plant) -> np.ndarray:
+        self.asked.append((result, plant))
         return self._lyapunov
 
 
@@ -226,7 +228,9 @@ def test_adaptive_run_metrics_lyapunov_and_base_parameter_errors():
     lyapunov[100:] = 2.0
     lyapunov[300:] = 2.7  # a rise of 0.7 J over the running minimum (not over the start)
     run = synthetic_run(t, q, model, telemetry={"q_desired": q, "parameter_estimate": estimates})
-    metrics = adaptive_run_metrics(run, model, _RecordedAdaptive(lyapunov))
+    recorded = _RecordedAdaptive(lyapunov)
+    metrics = adaptive_run_metrics(run, model, recorded)
+    assert len(recorded.asked) == 1 and recorded.asked[0][0] is run and recorded.asked[0][1] is model
     assert metrics.lyapunov_initial_J == 5.0
     assert metrics.lyapunov_final_J == 2.7
     assert metrics.lyapunov_max_rise_J == pytest.approx(0.7, rel=1e-9)
