@@ -31,7 +31,7 @@ import scipy.optimize
 
 from puma_control.errors import InvalidInputError
 from puma_control.model.dense import solve
-from puma_control.model.protocol import RobotModel, without_input_checks
+from puma_control.model.protocol import RobotModel, frame_pose_and_jacobian, without_input_checks
 from puma_control.validation import as_broadcast_vector, as_vector
 
 AXES = ("ee", "world")
@@ -71,10 +71,11 @@ class EndEffectorForceBound:
         """The Jacobian of the box's components, ``Rᵀ J_world`` (or ``J_world``), shape
         (3 or 6, nv); rows ``[linear; angular]``."""
         q = as_vector(q, self.model.nq, "q")
-        jacobian = self._model.frame_jacobian(q, self.frame)[: self._rows]
         if self.axes == "world":
-            return jacobian
-        rotation = self._model.frame_pose(q, self.frame)[:3, :3]
+            return self._model.frame_jacobian(q, self.frame)[: self._rows]
+        pose, jacobian = frame_pose_and_jacobian(self._model, q, self.frame)  # one kinematics pass
+        jacobian = jacobian[: self._rows]
+        rotation = pose[:3, :3]
         out = np.empty_like(jacobian)
         out[:3] = rotation.T.dot(jacobian[:3])
         if self._rows == 6:
