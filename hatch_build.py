@@ -134,4 +134,7 @@ class NativeBuildHook(BuildHookInterface):  # type: ignore[misc,valid-type]
 
 if __name__ == "__main__":
     here = Path(__file__).resolve().parent
-    sys.exit(0 if compile_native(here, here / "puma_control") is not None else 1)
+    built = compile_native(here, Path(tempfile.mkdtemp(prefix="puma-native-")))
+    if built is not None:  # a rename: a process that has the old module loaded keeps it intact
+        os.replace(built, here / "puma_control" / built.name)
+    sys.exit(0 if built is not None else 1)

@@ -2,6 +2,11 @@
 MuJoCo (RK4 and its default Euler) and Drake (fixed-step RK3), on the same computed-torque
 workload (``benchmarks/peers.py``) for the 3-DOF and 6-DOF PUMA and the 7-DOF Panda.
 
+Ours three ways where the compiled extension is installed: ``ours`` (the package's
+``ComputedTorque``, whose law the simulator then runs compiled with the plant step), ``ours,
+law in Python`` (the same law as a user's own Python controller: its ``update`` at every step,
+only the plant step compiled) and ``ours, all Python`` (``Simulator(native=False)``).
+
 One process; every round runs each contender once on each robot, in turn (interleaved, so
 that a slow spell of a shared machine hits them all); min and median over the rounds, and
 each contender's time relative to ours.
@@ -32,7 +37,8 @@ def contenders() -> dict:
     """Contender name -> ``run(workload, steps) -> q``, the optional ones if installed."""
     out = {"ours": run_ours}
     if native_available():
-        out["ours, Python plant step"] = lambda work, steps: run_ours(work, steps, native=False)
+        out["ours, law in Python"] = lambda work, steps: run_ours(work, steps, python_law=True)
+        out["ours, all Python"] = lambda work, steps: run_ours(work, steps, native=False)
     out["floor (numpy + Pinocchio)"] = run_floor
     try:
         import mujoco  # noqa: F401

@@ -90,11 +90,17 @@ def workloads() -> list[Workload]:
     ]
 
 
-def run_ours(work: Workload, steps: int, native: bool | None = None) -> np.ndarray:
-    """puma-control: ``Simulator.run`` with ``ComputedTorque`` (RK4, full logging), the
-    controller in Python; the plant step compiled where installed (``native=None``) or the
-    Python step (``native=False``)."""
-    controller = ComputedTorque(work.plant, work.reference, kp=KP, kd=KD)
+class PythonComputedTorque(ComputedTorque):
+    """The same law as a user's own Python controller: a subclass, so the simulator calls its
+    ``update`` at every step instead of running the law compiled."""
+
+
+def run_ours(work: Workload, steps: int, native: bool | None = None, python_law: bool = False) -> np.ndarray:
+    """puma-control: ``Simulator.run`` with ``ComputedTorque`` (RK4, full logging). Where the
+    extension is installed (``native=None``) the law and the plant step run compiled; with
+    ``python_law`` the law's ``update`` runs in Python and only the plant step is compiled;
+    ``native=False`` is all Python."""
+    controller = (PythonComputedTorque if python_law else ComputedTorque)(work.plant, work.reference, kp=KP, kd=KD)
     simulator = Simulator(work.plant, controller, dt=DT, native=native)
     return simulator.run(steps * DT, q0=work.reference.evaluate(0.0).position).q
 

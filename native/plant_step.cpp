@@ -23,6 +23,8 @@
 #include <vector>
 
 #include "pinocchio/algorithm/aba.hpp"
+#include "pinocchio/algorithm/frames.hpp"
+#include "pinocchio/algorithm/kinematics.hpp"
 #include "pinocchio/algorithm/rnea.hpp"
 #include "pinocchio/multibody.hpp"
 
@@ -198,6 +200,65 @@ class Plant {
     return status;
   }
 
+  // Computed torque tau = RNEA_law(q, v, a_d - kd (v - v_d) - kp (q - q_d)) at every control
+  // row (k a multiple of control_steps; the reference at row k is row k / control_steps of
+  // q_d, v_d, a_d), held over the steps in between, on this plant. Processes rows k_begin to
+  // k_end (the control at each, then the step to the next unless it is last_row) and returns
+  // (next row, status of step()); tau (nv) holds the torque in force, in and out.
+  py::tuple run_computed_torque(Plant& law, Array& qs, Array& vs, Array& taus, Array& tau, const Array& q_d,
+                                const Array& v_d, const Array& a_d, const Array& kp, const Array& kd,
+                                py::ssize_t control_steps, py::ssize_t k_begin, py::ssize_t k_end,
+                                py::ssize_t last_row) {
+    const int n = model_.nv;
+    if (law.nv() != n || taus.ndim() != 2 || taus.shape(1) != n || taus.shape(0) <= last_row || control_steps < 1 ||
+        q_d.ndim() != 2 || q_d.shape(1) != n || v_d.ndim() != 2 || a_d.ndim() != 2 || v_d.shape(0) != q_d.shape(0) ||
+        a_d.shape(0) != q_d.shape(0) || (last_row / control_steps) >= q_d.shape(0) || qs.shape(0) <= last_row ||
+        k_begin < 0 || k_end > last_row || k_begin > k_end) {
+      throw std::invalid_argument("run_computed_torque: inconsistent shapes or rows");
+    }
+    const ConstVectorMap gain_p = map(kp, "kp"), gain_d = map(kd, "kd");
+    VectorMap held(tau.mutable_data(), n);
+    checked(tau, n, "tau");
+    for (py::ssize_t k = k_begin; k <= k_end; ++k) {
+      if (k % control_steps == 0) {
+        const py::ssize_t m = k / control_steps;
+        ConstVectorMap q(qs.data(k, 0), n), v(vs.data(k, 0), n);
+        ConstVectorMap qd(q_d.data(m, 0), n), vd(v_d.data(m, 0), n), ad(a_d.data(m, 0), n);
+        law.stage_ = (ad - gain_d.cwiseProduct(v - vd)) - gain_p.cwiseProduct(q - qd);
+        held = pinocchio::rnea(law.model_, *law.data_, q, v, law.stage_);
+        VectorMap(taus.mutable_data(k, 0), n) = held;
+      }
+      if (k == last_row) return py::make_tuple(k + 1, 0);
+      const int status = step(qs, vs, k, tau);
+      if (status != 0) return py::make_tuple(k + 1, status);
+    }
+    return py::make_tuple(k_end + 1, 0);
+  }
+
+  // Origin [m] and linear velocity [m/s], world axes, of a frame fixed to joint `joint` at
+  // `placement` (rotation (3, 3), translation (3)), at rows 0 to rows - 1 of qs and vs, into
+  // positions and velocities (shape (>= rows, 3)): what the recorder logs after a run.
+  void frame_positions_and_velocities(const Array& qs, const Array& vs, py::ssize_t rows, py::ssize_t joint,
+                                      const Array& rotation, const Array& translation, Array& positions,
+                                      Array& velocities) {
+    const int n = model_.nv;
+    if (qs.ndim() != 2 || vs.ndim() != 2 || qs.shape(1) != n || vs.shape(1) != n || qs.shape(0) < rows ||
+        vs.shape(0) < rows || positions.ndim() != 2 || velocities.ndim() != 2 || positions.shape(1) != 3 ||
+        velocities.shape(1) != 3 || positions.shape(0) < rows || velocities.shape(0) < rows || joint < 0 ||
+        joint >= static_cast<py::ssize_t>(model_.njoints)) {
+      throw std::invalid_argument("frame_positions_and_velocities: inconsistent shapes or joint");
+    }
+    const Eigen::Matrix3d r = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(checked(rotation, 9, "rotation"));
+    const pinocchio::SE3 placement(r, Eigen::Map<const Eigen::Vector3d>(checked(translation, 3, "translation")));
+    const auto id = static_cast<pinocchio::JointIndex>(joint);
+    for (py::ssize_t k = 0; k < rows; ++k) {
+      pinocchio::forwardKinematics(model_, *data_, ConstVectorMap(qs.data(k, 0), n), ConstVectorMap(vs.data(k, 0), n));
+      Eigen::Map<Eigen::Vector3d>(positions.mutable_data(k, 0)) = (data_->oMi[id] * placement).translation();
+      Eigen::Map<Eigen::Vector3d>(velocities.mutable_data(k, 0)) =
+          pinocchio::getFrameVelocity(model_, *data_, id, placement, pinocchio::LOCAL_WORLD_ALIGNED).linear();
+    }
+  }
+
  private:
   ConstVectorMap map(const Array& array, const char* name) const {
     return ConstVectorMap(checked(array, model_.nv, name), model_.nv);
@@ -231,5 +292,12 @@ PYBIND11_MODULE(_native, module) {
       .def("rnea", &Plant::rnea, py::arg("q"), py::arg("v"), py::arg("a"))
       .def("configure", &Plant::configure, py::arg("integrator"), py::arg("dt"), py::arg("max_speed"),
            py::arg("lower"), py::arg("upper"))
+      .def("run_computed_torque", &Plant::run_computed_torque, py::arg("law"), py::arg("qs").noconvert(),
+           py::arg("vs").noconvert(), py::arg("taus").noconvert(), py::arg("tau").noconvert(), py::arg("q_d"),
+           py::arg("v_d"), py::arg("a_d"), py::arg("kp"), py::arg("kd"), py::arg("control_steps"), py::arg("k_begin"),
+           py::arg("k_end"), py::arg("last_row"))
+      .def("frame_positions_and_velocities", &Plant::frame_positions_and_velocities, py::arg("qs"), py::arg("vs"),
+           py::arg("rows"), py::arg("joint"), py::arg("rotation"), py::arg("translation"),
+           py::arg("positions").noconvert(), py::arg("velocities").noconvert())
       .def("step", &Plant::step, py::arg("qs").noconvert(), py::arg("vs").noconvert(), py::arg("k"), py::arg("tau"));
 }

@@ -12,8 +12,10 @@ from puma_control.controllers import ComputedTorque
 from puma_control.environment import SpringWall
 from puma_control.errors import InvalidInputError, JointLimitError, SimulationDivergedError
 from puma_control.simulation import Simulator, native
+from puma_control.simulation.compiled_law import compiled_law
 from puma_control.simulation.integrators import JOINT_STEPPERS
 from puma_control.simulation.plant_effects import JointFriction, MeasurementNoise, PlantEffects
+from puma_control.simulation.recorder import Recorder
 from puma_control.trajectories import MinimumJerk
 
 SAME_NUMBERS = 1e-12
@@ -171,3 +173,64 @@ def test_the_status_line_names_the_active_step(monkeypatch):
     monkeypatch.setattr(native, "_native", None)
     assert native.native_status().startswith("plant step: pure Python (the compiled extension is not installed;")
     assert native.native_plant(plant) is None
+
+
+@needs_native
+@pytest.mark.parametrize("control_period", [1e-3, 3e-3])
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_the_compiled_computed_torque_loop_gives_the_python_rows(name, control_period):
+    plant = ROBOTS[name]
+    q0 = 0.5 * (np.asarray(plant.lower_position_limit) + np.asarray(plant.upper_position_limit))
+    reference = MinimumJerk(q0, q0 + 0.2, 0.25)
+    python, compiled = _pair(plant, lambda: ComputedTorque(plant, reference), control_period=control_period)
+    calls = []
+    compiled_result = compiled.run(0.3, q0, progress=lambda done, total: calls.append(done))
+    assert compiled_law(compiled, 300) is not None  # the law itself ran compiled
+    _assert_same_runs(python.run(0.3, q0), compiled_result, f"{name} computed torque")
+    assert 50 <= len(calls) <= 110 and calls[-1] == pytest.approx(0.3)
+    for key, value in python.controller.telemetry().items():  # the controller ends in the same state
+        _close(compiled.controller.telemetry()[key], value, key)
+
+
+class _OwnComputedTorque(ComputedTorque):
+    """A subclass: its update is the user's, so only the plant step runs compiled."""
+
+
+@needs_native
+def test_divergence_and_limits_of_the_compiled_computed_torque_loop():
+    plant = ROBOTS["puma 3-DOF"]
+    q0 = plant.named_configurations["qn"]
+    far = MinimumJerk(q0, q0 + np.array([0.0, 0.0, 4.0]), 0.5)
+    for make in (lambda: ComputedTorque(plant, far), lambda: _OwnComputedTorque(plant, far)):
+        errors = []
+        for simulator in _pair(plant, make, joint_limits="error"):
+            with pytest.raises(JointLimitError) as caught:
+                simulator.run(1.0, q0)
+            errors.append(caught.value)
+        assert errors[0].time == errors[1].time and str(errors[0]) == str(errors[1])
+        _assert_same_runs(errors[0].result, errors[1].result, "limits")
+        warned = [s.run(1.0, q0) for s in _pair(plant, make)]
+        assert warned[0].metadata["joint_limits"]["violations"]
+        _assert_same_runs(warned[0], warned[1], "joint limits warn")
+    wild = lambda: ComputedTorque(plant, MinimumJerk(q0, q0 + 30.0, 0.05), kp=1e6, kd=2e3)  # noqa: E731
+    errors = []
+    for simulator in _pair(plant, wild, max_joint_speed=50.0, joint_limits=None):
+        with pytest.raises(SimulationDivergedError) as caught:
+            simulator.run(1.0, q0)
+        errors.append(caught.value)
+    assert errors[0].time == errors[1].time
+    _assert_same_runs(errors[0].result, errors[1].result, "diverged")
+
+
+@needs_native
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_the_compiled_end_effector_pass_equals_pinocchio(name):
+    model = ROBOTS[name]
+    rng = np.random.default_rng(3)
+    recorder = Recorder(40, model.nq, model.nv, 1, 0.0, 1e-3)
+    recorder.q[:], recorder.v[:] = rng.uniform(-2.0, 2.0, (2, 40, model.nv))
+    recorder.rows = 40
+    native.log_end_effector(model, native.native_plant(model), recorder)
+    positions, velocities = model.frame_positions_and_velocities(recorder.q, recorder.v)
+    _close(recorder.ee_position, positions, f"{name} ee position")
+    _close(recorder.ee_velocity, velocities, f"{name} ee velocity")

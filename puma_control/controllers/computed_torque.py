@@ -66,6 +66,25 @@ class ComputedTorque(JointSpaceController):
         # H u + C v + g in one RNEA call.
         return self._dynamics.inverse_dynamics(q, v, u)
 
+    def compiled_law(self) -> dict[str, object] | None:
+        """What the simulator's compiled loop needs to run this law itself
+        (:mod:`puma_control.simulation.compiled_law`): the model, the diagonal gains and the
+        prepared reference table; None for a subclass (whose update may differ), matrix
+        gains, continuous joints or a reference not prepared for the run."""
+        if type(self) is not ComputedTorque or self._samples is None or self._nq != self._nv:
+            return None
+        if self._kp_diagonal is None or self._kd_diagonal is None:
+            return None
+        q_d, v_d, a_d = self._samples.table()
+        return {
+            "model": self.model,
+            "kp": self._kp_diagonal,
+            "kd": self._kd_diagonal,
+            "q_d": q_d,
+            "v_d": v_d,
+            "a_d": a_d,
+        }
+
     def describe(self) -> dict[str, object]:
         """The gains and the model name, as plain values."""
         return self._describe("ComputedTorque", kp=self.kp.tolist(), kd=self.kd.tolist())

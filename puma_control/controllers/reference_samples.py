@@ -36,6 +36,11 @@ class ReferenceSamples:
         span = self._times[-1] - self._t0 if self._count > 1 else 0.0
         self._period = span / (self._count - 1) if span > 0.0 else 1.0
 
+    def table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Positions, velocities and accelerations at the instants, each C-contiguous of shape
+        (m, n) (shared, not copies: read them only)."""
+        return tuple(np.ascontiguousarray(a) for a in (self._position, self._velocity, self._acceleration))  # type: ignore[return-value]
+
     def at(self, t: float) -> TrajectoryPoint:
         """The reference at ``t`` [s]: the stored sample if ``t`` is one of the instants, else
         ``reference.evaluate(t)``.

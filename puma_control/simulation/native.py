@@ -118,3 +118,28 @@ def simulator_twin(simulator: Any, wanted: bool | None) -> Any | None:
             "end stops, and revolute or prismatic joints); pass native=None to fall back to the Python step"
         )
     return twin
+
+
+def log_end_effector(model: Any, twin: Any, recorder: Any) -> None:
+    """Fill the recorder's end-effector columns of its finished rows in one compiled pass
+    (the post-run pass of :class:`~puma_control.simulation.recorder.Recorder`, compiled).
+
+    Args:
+        model: The plant, a :class:`~puma_control.model.pinocchio_model.PinocchioModel`.
+        twin: Its compiled twin (:func:`native_plant`).
+        recorder: The run's :class:`~puma_control.simulation.recorder.Recorder`.
+    """
+    pin_model = model.pinocchio_model
+    frame = pin_model.frames[pin_model.getFrameId(model.ee_frame)]
+    placement = frame.placement
+    twin.frame_positions_and_velocities(
+        recorder.q,
+        recorder.v,
+        recorder.rows,
+        int(frame.parentJoint),
+        np.array(placement.rotation),
+        np.array(placement.translation),
+        recorder.ee_position,
+        recorder.ee_velocity,
+    )
+    recorder.ee_rows = recorder.rows

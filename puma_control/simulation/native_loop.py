@@ -16,16 +16,15 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from puma_control.controllers.base import Measurement
-from puma_control.errors import JointLimitError
+from puma_control.simulation.compiled_law import compiled_law, run_compiled_law
 from puma_control.simulation.control_step import control_torques
+from puma_control.simulation.native import log_end_effector
 from puma_control.simulation.recorder import Recorder
-from puma_control.simulation.run_record import diverged_error, partial_result, sensed_measurement
+from puma_control.simulation.run_record import sensed_measurement
+from puma_control.simulation.step_status import after_step
 
 if TYPE_CHECKING:
     from puma_control.simulation.simulator import Simulator
-
-_DIVERGED, _OUTSIDE_LIMITS = 1, 2
-"""Status codes of the compiled step (0: the new state is fine)."""
 
 
 def run_native_loop(
@@ -48,10 +47,23 @@ def run_native_loop(
         JointLimitError: A joint left its limits in ``"error"`` mode.
         InvalidInputError: The controller returned a torque of the wrong shape.
     """
-    n, dt, control_steps = simulator.plant.nv, simulator.dt, simulator.control_steps
-    effects, limits = simulator.effects, simulator.joint_limits
+    n, limits = simulator.plant.nv, simulator.joint_limits
     lower, upper = limits.position_bounds(n) if limits is not None else (np.full(n, -np.inf), np.full(n, np.inf))
-    native.configure(simulator.integrator, dt, simulator.max_joint_speed, lower, upper)
+    native.configure(simulator.integrator, simulator.dt, simulator.max_joint_speed, lower, upper)
+    spec = compiled_law(simulator, steps)
+    if spec is not None:  # the package's computed torque: the law compiled too
+        run_compiled_law(simulator, native, spec, recorder, steps, t0, progress, clock)
+    else:
+        _run_python_law(simulator, native, recorder, steps, t0, progress, clock)
+    log_end_effector(simulator.plant, native, recorder)
+
+
+def _run_python_law(
+    simulator: Simulator, native: Any, recorder: Recorder, steps: int, t0: float, progress: Any, clock: list[float]
+) -> None:
+    """The loop with the controller's ``update`` in Python and the compiled plant step."""
+    n, dt, control_steps = simulator.plant.nv, simulator.dt, simulator.control_steps
+    effects = simulator.effects
     step = native.step
     noise, delay = effects.noise, effects.control_delay
     rng = np.random.default_rng(noise.seed) if noise is not None else None
@@ -82,26 +94,4 @@ def run_native_loop(
             break
         status = step(qs, vs, k, tau)
         if status:
-            _after_step(simulator, status, t + dt, qs[k + 1], vs[k + 1], recorder)
-
-
-def _after_step(simulator: Simulator, status: int, t: float, q: np.ndarray, v: np.ndarray, recorder: Recorder) -> None:
-    """Raise for a diverged step; record (and in ``"error"`` mode raise for) a limit excursion."""
-    if status == _DIVERGED:
-        raise diverged_error(
-            simulator,
-            f"simulation diverged at t = {t:.6g} s: q = {q}, v = {v} (non-finite or a joint speed above "
-            f"{simulator.max_joint_speed:g} rad/s); lower the gains or the step",
-            t,
-            recorder,
-        )
-    limits = simulator.joint_limits
-    if status == _OUTSIDE_LIMITS and limits is not None:
-        outside = limits.check(t, q)
-        if outside is not None and limits.mode == "error":
-            raise JointLimitError(
-                f"a joint left its position limits at {outside}; choose joint_limits='warn' or 'spring' "
-                "to go on, or keep the motion inside the limits",
-                time=t,
-                result=partial_result(simulator, recorder, "left joint limits", t),
-            )
+            after_step(simulator, status, t + dt, qs[k + 1], vs[k + 1], recorder)

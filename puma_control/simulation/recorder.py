@@ -69,6 +69,7 @@ class Recorder:
         self.ee_velocity = np.empty((rows, 3))
         self.external_wrench = np.zeros((rows, 6))
         self.contact_force = np.zeros((rows, 3))
+        self.ee_rows = 0  # leading rows whose end-effector columns are already filled
         self.telemetry: dict[str, np.ndarray] = {}
         self.environment: dict[str, np.ndarray] = {}
 
@@ -120,7 +121,7 @@ class Recorder:
         """
         n = self.rows
         held = (np.arange(n) // self.control_steps) * self.control_steps
-        if plant is not None and n:
+        if plant is not None and n > self.ee_rows:
             self.ee_position[:n], self.ee_velocity[:n] = frame_positions_and_velocities(plant, self.q[:n], self.v[:n])
         return SimulationResult(
             t=self.t[:n].copy(),
