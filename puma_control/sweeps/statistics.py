@@ -15,8 +15,7 @@ never holds produces), and its coverage is close to nominal already for small ``
 from __future__ import annotations
 
 import math
-
-from scipy.stats import norm
+from statistics import NormalDist
 
 from puma_control.errors import InvalidInputError
 
@@ -42,7 +41,7 @@ def wilson_interval(successes: int, trials: int, confidence: float = 0.95) -> tu
     if not 0.0 < confidence < 1.0:
         raise InvalidInputError(f"confidence must be in (0, 1), got {confidence}")
     n, p = float(trials), successes / trials
-    z = float(norm.ppf(0.5 * (1.0 + confidence)))
+    z = NormalDist().inv_cdf(0.5 * (1.0 + confidence))  # the standard library's: scipy.stats takes seconds to import
     denominator = 1.0 + z * z / n
     centre = (p + z * z / (2.0 * n)) / denominator
     half = z / denominator * math.sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n))
