@@ -72,13 +72,14 @@ def simulate(at: float | None, environment, native: bool | None = False):
     return simulator.run(1.0, Q0)
 
 
-LOOPS = {
-    "Python step": False,
-    "compiled step": pytest.param(
-        True, marks=pytest.mark.skipif(not native_available(), reason="the compiled plant step is not installed")
-    ),
-}
-"""The loop's implementations (:mod:`puma_control.simulation.native`): both must keep the rows."""
+COMPILED = pytest.mark.skipif(not native_available(), reason="the compiled plant step is not installed")
+
+CASES = [
+    pytest.param("no environment", False, id="no environment, Python step"),
+    pytest.param("no environment", True, id="no environment, compiled step", marks=COMPILED),
+    pytest.param("a disturbance", False, id="a disturbance, Python step"),
+]
+"""Environment and loop implementation (:mod:`puma_control.simulation.native`): each must keep the rows."""
 
 
 ENVIRONMENTS = {
@@ -87,10 +88,7 @@ ENVIRONMENTS = {
 }
 
 
-@pytest.mark.parametrize(
-    ("environment", "native"),
-    [("no environment", LOOPS["Python step"]), ("no environment", LOOPS["compiled step"]), ("a disturbance", False)],
-)
+@pytest.mark.parametrize(("environment", "native"), CASES)
 def test_a_keyboard_interrupt_at_half_a_second_keeps_the_rows_before_it(environment, native):
     full = simulate(None, ENVIRONMENTS[environment](), native)
     try:  # a bare KeyboardInterrupt (the rows lost) must fail this test, not stop the session
