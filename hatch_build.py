@@ -6,7 +6,9 @@ Where no C++ compiler is found, or the compile fails, the wheel is built without
 extension and the package runs its pure-Python plant step (``puma-control info`` says which);
 ``PUMA_CONTROL_BUILD_NATIVE=0`` skips the compile.
 
-For development, ``python hatch_build.py`` compiles the extension into ``puma_control/``.
+A standard build also places the module next to the sources (ignored by git), so that tests
+run from the checkout (``python -m pytest``) use it; for development, ``python hatch_build.py``
+compiles it there alone.
 """
 
 from __future__ import annotations
@@ -102,6 +104,17 @@ def compile_native(root: Path, out_dir: Path) -> Path | None:
     return target
 
 
+def _place_in_source_tree(built: Path, root: Path) -> None:
+    """Copy the module next to the sources too (git ignores it), so that code run from the
+    checkout, such as ``python -m pytest`` there, uses the same compiled step as the installed
+    package; by a rename, so that a process that has an older copy loaded keeps it intact."""
+    target = root / "puma_control" / built.name
+    if target.parent.is_dir():
+        staged = target.with_name(f".{os.getpid()}.{built.name}")
+        shutil.copy2(built, staged)
+        os.replace(staged, target)
+
+
 try:
     from hatchling.builders.hooks.plugin.interface import BuildHookInterface
 except ImportError:  # run as a script outside a build
@@ -127,6 +140,7 @@ class NativeBuildHook(BuildHookInterface):  # type: ignore[misc,valid-type]
             built = compile_native(root, Path(tempfile.mkdtemp(prefix="puma-native-")))
             if built is not None:
                 build_data["force_include"][str(built)] = f"puma_control/{built.name}"
+                _place_in_source_tree(built, root)
         if built is not None:
             build_data["pure_python"] = False
             build_data["infer_tag"] = True
@@ -135,6 +149,6 @@ class NativeBuildHook(BuildHookInterface):  # type: ignore[misc,valid-type]
 if __name__ == "__main__":
     here = Path(__file__).resolve().parent
     built = compile_native(here, Path(tempfile.mkdtemp(prefix="puma-native-")))
-    if built is not None:  # a rename: a process that has the old module loaded keeps it intact
-        os.replace(built, here / "puma_control" / built.name)
+    if built is not None:
+        _place_in_source_tree(built, here)
     sys.exit(0 if built is not None else 1)
