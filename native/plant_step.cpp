@@ -1,15 +1,11 @@
-// puma_control._native: the simulator's plant step (RK4 or semi-implicit Euler with the
-// joint torque held over the step) in one call, on Pinocchio's header-only algorithms.
-//
-// The pinocchio::Model is built here from plain arrays that puma_control/simulation/native.py
-// reads from the Python pinocchio.Model (joint kinds and axes, placements, inertias,
-// armature, gravity), so nothing crosses the Boost.Python boundary of the installed `pin`.
-// Only fixed-base trees of revolute and prismatic joints (nq == nv) are built; anything else
-// is refused with std::invalid_argument and the simulator keeps its Python path.
-//
-// The stage arithmetic is written in the order of puma_control/simulation/integrators.py
-// (compiled with -ffp-contract=off, so no fused multiply-add changes a rounding), which makes
-// the native step give the Python step's numbers.
+// puma_control._native: the simulator's plant step (RK4 or semi-implicit Euler, torque held),
+// the computed-torque law and the end-effector log, on Pinocchio's header-only algorithms, over
+// a pinocchio::Model built from the Python model's arrays (puma_control/simulation/native.py:
+// joint kinds and axes, placements, inertias, armature, gravity), so nothing crosses the
+// Boost.Python boundary of the installed `pin`. Only trees of revolute and prismatic joints
+// (nq == nv) are built; anything else is refused and the simulator keeps its Python path.
+// The arithmetic follows puma_control/simulation/integrators.py and the Python law in their
+// order (compiled with -ffp-contract=off: no fused multiply-add), so the numbers are the same.
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
