@@ -123,7 +123,7 @@ def test_parallel_metrics_per_step_and_the_filter_in_step_2_from_a_synthetic_run
     model = load_puma("planar")
     setup = force_study_setup()
     steps = (1.0, 3.0, 5.0)  # [s]
-    t = np.arange(7001) * DT  # to 7 s
+    t = np.arange(7001) / 1000.0  # to 7 s; k / 1000 is the double nearest k ms, so 6.8 s = 7 s - 0.2 s is a sample
     levels = (0.0, *FORCE_LEVELS)  # 0 -> 25 -> 15 -> 0 N
     taus = (0.1, 0.2, 0.15)  # [s]
     offsets = (0.2, -0.1, 0.15)  # [N] where each step settles, inside its 2 % band
@@ -142,7 +142,7 @@ def test_parallel_metrics_per_step_and_the_filter_in_step_2_from_a_synthetic_run
         q[t >= start] = setup.q0 + joint_offsets[i]
     in_contact = np.ones(t.size)
     in_contact[t >= 6.9] = 0.0  # the last 0.1 s of the 0.2 s end window of step 3
-    offset = np.full(t.size, 0.01)  # [m] the wall's surface moved 10 mm along its normal (-x)
+    offset = np.linspace(0.0, 0.01, t.size)  # [m] the wall's surface moves 10 mm along its normal (-x) by the end
     depth = np.full(t.size, -0.004)  # [m] flange 4 mm off the surface at the end
     filter_position = np.zeros((t.size, 3))
     filter_position[:, 0] = np.where(t < steps[2], 4e-3 + 1e-3 * t, 9e-3)  # [m]
@@ -186,7 +186,8 @@ def test_parallel_metrics_per_step_and_the_filter_in_step_2_from_a_synthetic_run
         assert metrics.overshoot_step_percent[i] == pytest.approx(100.0 * max(0.0, offsets[i] / size), abs=1e-2)
         assert metrics.force_error_end_step_N[i] == pytest.approx(-offsets[i], abs=1e-3)
         assert metrics.joint_deviation_end_step_rad[i] == pytest.approx(np.abs(joint_offsets[i]).sum(), rel=1e-6)
-    np.testing.assert_allclose(metrics.in_contact_end_step_percent, [100.0, 100.0, 50.0], atol=1.0)
+    # end windows [end - 0.2 s, end): 200 samples; in step 3 the last 100 are out of contact
+    np.testing.assert_allclose(metrics.in_contact_end_step_percent, [100.0, 100.0, 50.0], atol=1e-9)
     assert metrics.flange_gap_to_wall_end_mm == pytest.approx(4.0)
     # desired point 50 mm in front of the rest surface, which moved 10 mm toward it
     assert metrics.reference_inside_wall_end_mm == pytest.approx(-40.0, rel=1e-9)
