@@ -1,16 +1,28 @@
 """Run mutation testing (mutmut) on the groups of ``scripts/mutation_groups.toml``.
 
-Each group mutates its source files and runs only its targeted tests, in a temporary copy of
-the repository (so no ``mutants/`` folder lands in the work tree). Prints, per group, the
-number of mutants, how many the tests killed, the kill rate and the surviving mutants, and
-writes the same as JSON.
+Each group mutates its source files (in the files of its ``only_functions`` table only the
+functions named there) and runs only its targeted tests, in a copy of the repository (so no
+``mutants/`` folder lands in the work tree); mutmut runs, per mutant, only the tests that reach
+the mutated function. Prints, per group, the number of mutants, how many the tests killed, the
+kill rate with and without the survivors explained in ``scripts/mutation_equivalent.md``, and
+every other survivor with its diff, and writes the same as JSON.
 
-Usage::
+Usage (ONE worker and lowest priority on a shared machine)::
 
-    python scripts/mutation_test.py [--groups claims metrics] [--jobs 2] [--out mutation.json]
+    nice -n 19 python scripts/mutation_test.py --groups claims metrics --keep /tmp/mut --out mutation.json
+    python scripts/mutation_test.py --groups metrics --keep /tmp/mut --summarize-only   # after editing
+                                                                                        # mutation_equivalent.md
 
-Needs ``pip install mutmut``. It is slow (minutes to hours per group on two cores); it is
-not part of CI.
+``mutmut run`` inside a kept folder (``/tmp/mut/<group>``) resumes an interrupted run.
+
+Needs ``pip install mutmut`` (3.x). Not part of CI; how long it takes, measured with one worker
+under ``nice -n 19`` on the 2-core development machine:
+
+- an idle machine: about 70 mutants a minute (the metrics group of 204 mutants: 3 min);
+- a machine loaded by four other developers (load 7-10): 15-30 mutants a minute;
+- the groups' sizes: claims 1014 mutants, metrics 1343, so both together take about 35 min
+  idle and 1.5-2.5 h loaded; the environment, controllers and simulator groups run their
+  simulation tests per mutant and take longer still.
 """
 
 from __future__ import annotations
@@ -129,7 +141,12 @@ def survivor_diffs(work: Path, names: list[str]) -> dict[str, str]:
 
 
 EQUIVALENT = ROOT / "scripts" / "mutation_equivalent.md"
-_ENTRY = re.compile(r"^### `(?P<name>[\w.ǁ]+__mutmut_\d+)`\n+```diff\n(?P<diff>.*?)\n```", re.MULTILINE | re.DOTALL)
+_ENTRY = re.compile(
+    r"^### `(?P<name>[\w.ǁ]+__mutmut_\d+)`\n+```diff\n(?P<diff>.*?)\n```\n+(?P<reason>[^\n]*)", re.MULTILINE | re.DOTALL
+)
+WORDING = "Wording."
+"""How the reason of an entry starts when the mutant is not equivalent but changes only the text
+a verdict or an error message shows: listed, but still counted as a survivor in the kill rate."""
 
 
 def explained_mutants(text: str) -> dict[str, str]:
@@ -139,7 +156,22 @@ def explained_mutants(text: str) -> dict[str, str]:
         text: The file's text: per mutant a ``### `name``` heading, a ``diff`` code block
             with its changed lines, then why it is equivalent (or why it is left).
     """
-    return {match["name"]: match["diff"].strip() for match in _ENTRY.finditer(text)}
+    return {
+        match["name"]: match["diff"].strip()
+        for match in _ENTRY.finditer(text)
+        if not match["reason"].startswith(WORDING)
+    }
+
+
+def wording_mutants(text: str) -> dict[str, str]:
+    """Mutant name -> its recorded diff, for the entries whose reason starts with :data:`WORDING`.
+
+    Args:
+        text: The text of ``mutation_equivalent.md``.
+    """
+    return {
+        match["name"]: match["diff"].strip() for match in _ENTRY.finditer(text) if match["reason"].startswith(WORDING)
+    }
 
 
 def _environment() -> dict[str, str]:
@@ -226,7 +258,8 @@ def run_group(group: dict, jobs: int, keep: Path | None = None, summarize_only: 
                 statuses[name] = status.strip()
         survivors = sorted(name for name, status in statuses.items() if status in SURVIVED)
         diffs = survivor_diffs(work, survivors)
-        explained = explained_mutants(EQUIVALENT.read_text()) if EQUIVALENT.exists() else {}
+        recorded = EQUIVALENT.read_text() if EQUIVALENT.exists() else ""
+        explained, wording = explained_mutants(recorded), wording_mutants(recorded)
         total = len(statuses)
         if total == 0:
             raise SystemExit(f"group {group['name']!r}: mutmut made no mutants:\n{tail}")
@@ -248,6 +281,9 @@ def run_group(group: dict, jobs: int, keep: Path | None = None, summarize_only: 
             # survivors explained in mutation_equivalent.md with the same diff; a recorded
             # diff that no longer matches (the code moved) is not an explanation
             "explained": sorted(equivalent),
+            # survivors that change only the text shown (listed in mutation_equivalent.md as
+            # "Wording."): not equivalent, still counted as survivors
+            "wording": sorted(name for name in survivors if wording.get(name) == diffs[name].strip()),
             "stale_explanations": sorted(
                 name for name in survivors if name in explained and explained[name] != diffs[name].strip()
             ),
@@ -281,7 +317,7 @@ def main() -> int:
             flush=True,
         )
         for name, diff in summary["survivors"].items():
-            if name not in summary["explained"]:
+            if name not in summary["explained"] and name not in summary["wording"]:
                 stale = (
                     " (its entry in mutation_equivalent.md is stale)" if name in summary["stale_explanations"] else ""
                 )

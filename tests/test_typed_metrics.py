@@ -107,3 +107,20 @@ def test_metrics_json_round_trips_through_the_typed_class(tmp_path):
     saved = json.loads((tmp_path / "x__metrics.json").read_text())
     assert Outer.from_flat(saved["metrics"]) == example()
     assert saved["notes"] == ["a note"]
+
+
+def test_a_nested_field_declared_inline_adds_no_prefix():
+    # declared inside the test, so that inline() runs while the test does (mutation testing
+    # reaches only code called by a test, not code run at import)
+    @dataclass(frozen=True, kw_only=True)
+    class Wrapper(StudyMetrics):
+        inner: Inner = inline()
+        named: Inner
+
+    part = Inner(rms_error_joint_rad=(1.0,), joint_deviation_end_step_rad=(), peak_N=2.0)
+    assert Wrapper(inner=part, named=part).flat() == {
+        "rms_error_joint1_rad": 1.0,
+        "peak_N": 2.0,
+        "named_rms_error_joint1_rad": 1.0,
+        "named_peak_N": 2.0,
+    }
