@@ -584,3 +584,9 @@ def test_c32_engagement_exactly_one_control_period_after_contact():
     assert not passed("C32", **late)
     never = hybrid(true_kdf0__first_contact_s=0.5, true_kdf0__engaged_s=0.5, true_kdf0__engagements_count=0.0)
     assert not passed("C32", **never)
+
+
+def test_c02_shows_how_far_off_the_path_is_in_millimetres():
+    verdict = CLAIMS["C02"].check(Metrics(ct_pair((1e-5, 1e-3), (1e-5, 0.0015))))
+    assert "max Cartesian error 1.50 mm (150x matched)" in verdict.ours
+    assert verdict.note.startswith("the path is off by 1.50 mm at most")
