@@ -587,6 +587,13 @@ def test_c32_engagement_exactly_one_control_period_after_contact():
 
 
 def test_c02_shows_how_far_off_the_path_is_in_millimetres():
-    verdict = CLAIMS["C02"].check(Metrics(ct_pair((1e-5, 1e-3), (1e-5, 0.0015))))
-    assert "max Cartesian error 1.50 mm (150x matched)" in verdict.ours
-    assert verdict.note.startswith("the path is off by 1.50 mm at most")
+    verdict = CLAIMS["C02"].check(Metrics(ct_pair((1e-5, 1e-3), (1e-5, 0.05))))
+    assert "max Cartesian error 50.00 mm (5000x matched)" in verdict.ours
+    assert verdict.note.startswith("the path is off by 50.00 mm at most")
+
+
+def test_c15_shows_the_longest_stretch_in_milliseconds():
+    verdict = CLAIMS["C15"].check(
+        Metrics(varying(phi_over_s_above_10_joint3_percent=2.0, phi_over_s_above_10_joint3_longest_s=2.0))
+    )
+    assert "during 2 % of the time after reaching (longest stretch 2000 ms)" in verdict.ours
