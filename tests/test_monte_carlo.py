@@ -189,3 +189,19 @@ def test_a_readme_section_is_replaced_between_its_markers_and_missing_markers_st
     out = tmp_path / "sweep"
     assert main(["sweep", "claims-monte-carlo", "--samples", "1", "--out", str(out), "--readme", str(bare)]) != 0
     assert "markers" in capsys.readouterr().err and not out.exists()  # refused before any plant ran
+
+
+def test_the_readme_table_is_the_summary_of_the_published_run():
+    """README's Monte Carlo table is what the claims' checks say of the committed run's table
+    (docs/results/claims-monte-carlo.csv), so no number in it is typed by hand."""
+    from pathlib import Path
+
+    from puma_control.report.monte_carlo_section import markers
+
+    root = Path(__file__).resolve().parents[1]
+    table = SweepTable.read(root / "docs" / "results" / "claims-monte-carlo.csv")
+    assert len(table.rows) > 0
+    text = (root / "README.md").read_text(encoding="utf-8")
+    start, end = markers("claims-monte-carlo")
+    section = text[text.index(start) + len(start) : text.index(end)].strip("\n")
+    assert section == claims_monte_carlo.monte_carlo_summary(table)

@@ -155,7 +155,8 @@ def monte_carlo_figures(table) -> dict[str, Figure]:
     axes = figure.add_subplot()
     positions = np.arange(len(fractions))
     values = np.array([f.fraction for f in fractions])
-    errors = np.array([[f.fraction - f.low for f in fractions], [f.high - f.fraction for f in fractions]])
+    # The Wilson interval holds the fraction; clip the rounding of its ends (1 - 1e-16 at 1).
+    errors = np.clip([[f.fraction - f.low for f in fractions], [f.high - f.fraction for f in fractions]], 0.0, None)
     axes.bar(positions, values, yerr=errors, capsize=4, color="tab:blue")
     axes.set_xticks(positions, [f"{f.claim.key}\n{f.held}/{f.plants}" for f in fractions])
     axes.set_ylim(0.0, 1.05)
