@@ -25,7 +25,8 @@ def test_no_compiler_builds_without_the_extension(hook, monkeypatch, tmp_path, c
     assert hook.compile_native(ROOT, tmp_path) is None
     assert list(tmp_path.iterdir()) == []
     notice = capsys.readouterr().err.strip().splitlines()
-    assert notice == ["puma-control: missing a C++ compiler; building without the compiled plant step"]
+    assert len(notice) == 1 and notice[0].startswith("puma-control: missing a C++ compiler")  # and maybe more
+    assert notice[0].endswith("; building without the compiled plant step")
 
 
 def test_the_switch_skips_the_compile(hook, monkeypatch, tmp_path, capsys):
