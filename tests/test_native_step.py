@@ -166,6 +166,8 @@ def test_the_python_step_is_used_where_the_compiled_one_does_not_apply():
 
 def test_the_status_line_names_the_active_step(monkeypatch):
     monkeypatch.setenv("PUMA_CONTROL_NATIVE", "0")
+    # The switch is reported as such whether or not this installation has the extension.
+    monkeypatch.setattr(native, "_native", native._native or object())
     assert not native.native_available()
     assert native.native_status() == "plant step: pure Python (PUMA_CONTROL_NATIVE=0)"
     plant = ROBOTS["puma 3-DOF"]
