@@ -19,7 +19,7 @@ Needs ``pip install mutmut`` (3.x). Not part of CI; how long it takes, measured 
 under ``nice -n 19`` on the 2-core development machine:
 
 - an idle machine: about 70 mutants a minute (the metrics group of 204 mutants: 3 min);
-- a machine loaded by four other developers (load 7-10): 15-30 mutants a minute;
+- a machine loaded by other work (load average 7-10): 15-30 mutants a minute;
 - the groups' sizes: claims 1014 mutants, metrics 1343, so both together take about 35 min
   idle and 1.5-2.5 h loaded; the environment, controllers and simulator groups run their
   simulation tests per mutant and take longer still.
