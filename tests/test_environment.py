@@ -613,3 +613,35 @@ def test_environment_sums_separates_stacks_and_prefixes():
 def test_environment_rejects_duplicate_names():
     with pytest.raises(InvalidInputError, match="unique"):
         Environment([PenaltyWall([0, 0, 0], [0, 0, 1], damping=1.0), PenaltyWall([1, 0, 0], [1, 0, 0], damping=1.0)])
+
+
+def test_critical_damping_is_two_sqrt_k_m_and_zero_without_a_spring():
+    """c = 2 sqrt(k m) by hand; a zero stiffness is allowed (no spring, no damping)."""
+    from puma_control.environment.penalty import critical_damping
+
+    assert critical_damping(400.0, 4.0) == pytest.approx(80.0, rel=1e-15)
+    assert critical_damping(0.0, 4.0) == 0.0
+
+
+@pytest.mark.parametrize(
+    ("stiffness", "mass", "name"), [(-1.0, 4.0, "stiffness must be"), (400.0, 0.0, "mass must be")]
+)
+def test_critical_damping_names_the_bad_argument(stiffness, mass, name):
+    from puma_control.environment.penalty import critical_damping
+
+    with pytest.raises(InvalidInputError, match=name):
+        critical_damping(stiffness, mass)
+
+
+def test_unit_normal_is_a_read_only_unit_vector_down_to_the_zero_threshold():
+    """A length of exactly 1e-12 is still a direction; below it the error names the normal."""
+    from puma_control.environment.penalty import unit_normal
+
+    n = unit_normal([0.0, 3.0, 4.0])
+    np.testing.assert_allclose(n, [0.0, 0.6, 0.8], rtol=0, atol=1e-16)
+    assert not n.flags.writeable
+    np.testing.assert_array_equal(unit_normal([1e-12, 0.0, 0.0]), [1.0, 0.0, 0.0])
+    with pytest.raises(InvalidInputError, match="normal must be a non-zero vector"):
+        unit_normal([1e-13, 0.0, 0.0])
+    with pytest.raises(InvalidInputError, match="normal"):
+        unit_normal([1.0, 0.0])
