@@ -101,6 +101,19 @@ def map_figures(table) -> dict[str, Figure]:
     gains = np.array([float(r.point.values.get("adaptation_gain", DEFAULTS["adaptation_gain"])) for r in table.rows])
     periods = np.array([float(r.point.values.get("control_period", DEFAULTS["control_period"])) for r in table.rows])
     ok = np.array([r.status == "ok" for r in table.rows])
+    return rate_map_figures(gains, periods, ok)
+
+
+def rate_map_figures(gains: np.ndarray, periods: np.ndarray, stable: np.ndarray) -> dict[str, Figure]:
+    """``{"adaptive_rate_map": ...}``: points over (P, T), stable or diverged, with the
+    predicted boundary ``T_max(P)``.
+
+    Args:
+        gains: Adaptation gain of each point (P = gain * I), shape (N,).
+        periods: Control period of each point, in [s], shape (N,).
+        stable: Whether each point's run stayed stable, shape (N,), bool.
+    """
+    ok = np.asarray(stable, dtype=bool)
     figure = Figure(figsize=(8.5, 4.5), layout="constrained")
     axes = figure.add_subplot()
     fine = np.geomspace(max(gains.min(), 1e-9) / 1.5, gains.max() * 1.5, 200)

@@ -19,7 +19,7 @@ from puma_control.report.registry import Results, Study, StudyRun, register
 from puma_control.report.setups import timed
 from puma_control.report.studies.adaptive_rate_map import (
     adaptive_point,
-    predicted_largest_period,
+    rate_map_figures,
     unit_gain_frequency,
 )
 from puma_control.report.typed_metrics import StudyMetrics
@@ -99,20 +99,7 @@ def figures(results: Results, metrics: AdaptiveRateMetrics) -> dict[str, Figure]
     """
     gains, periods = np.array(metrics.adaptation_gain_probe_ratio), np.array(metrics.control_period_probe_s)
     ok = np.array(metrics.stable_probe_count) == 1.0
-    figure = Figure(figsize=(8.5, 4.5), layout="constrained")
-    axes = figure.add_subplot()
-    fine = np.geomspace(gains.min() / 1.5, gains.max() * 1.5, 200)
-    axes.plot(fine, 1e3 * np.array([predicted_largest_period(g) for g in fine]), "-", label=r"predicted $\omega T = 2$")
-    axes.plot(gains[ok], 1e3 * periods[ok], "o", color="tab:green", label="simulated: stable")
-    axes.plot(gains[~ok], 1e3 * periods[~ok], "x", color="tab:red", ms=8, label="simulated: diverged")
-    axes.set_xscale("log")
-    axes.set_ylim(0.0, 1e3 * periods.max() * 1.15)
-    axes.set_xlabel("adaptation gain P (times I)")
-    axes.set_ylabel("control period T [ms]")
-    axes.grid(True, alpha=0.3)
-    axes.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))
-    figure.suptitle("Sliding adaptive control: stability against adaptation gain and control period")
-    return {"adaptive_rate_map": figure}
+    return rate_map_figures(gains, periods, ok)
 
 
 def notes(metrics: AdaptiveRateMetrics) -> list[str]:
