@@ -1,18 +1,23 @@
-"""Build hook: compile the plant step ``puma_control._native`` (``native/plant_step.cpp``).
+"""Build hook: compile the plant step and laws ``puma_control._native`` (``native/*.cpp``).
 
-One translation unit, -O2, against Pinocchio's header-only algorithms (the ``libpinocchio``
-headers), Eigen (``cmeel-eigen``) and pybind11, all build requirements of ``pyproject.toml``.
+Each translation unit of ``native/`` is compiled on its own (in parallel, one per core), -O2,
+against Pinocchio's header-only algorithms (the ``libpinocchio`` headers), Eigen
+(``cmeel-eigen``) and pybind11, all build requirements of ``pyproject.toml``, and the objects
+are linked into one module. Only ``native/plant.cpp`` includes Pinocchio's algorithms; the
+laws see the plant through ``native/plant.hpp`` (Eigen only), so they compile quickly.
 Where no C++ compiler is found, or the compile fails, the wheel is built without the
 extension and the package runs its pure-Python plant step (``puma-control info`` says which);
 ``PUMA_CONTROL_BUILD_NATIVE=0`` skips the compile.
 
 A standard build also places the module next to the sources (ignored by git), so that tests
 run from the checkout (``python -m pytest``) use it; for development, ``python hatch_build.py``
-compiles it there alone.
+compiles it there alone, and keeps the objects in ``build/native`` so that the next run
+recompiles only the translation units whose source (or a header of ``native/``) changed.
 """
 
 from __future__ import annotations
 
+import hashlib
 import os
 import shlex
 import shutil
@@ -21,13 +26,13 @@ import sys
 import sysconfig
 import tempfile
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-SOURCE = Path("native") / "plant_step.cpp"
+SOURCES = Path("native")
 FLAGS = [
     "-O2",
     "-std=c++17",
-    "-shared",
     "-fPIC",
     "-fvisibility=hidden",
     "-DNDEBUG",
@@ -56,12 +61,14 @@ def _compiler() -> list[str] | None:
     return None
 
 
-def compile_native(root: Path, out_dir: Path) -> Path | None:
+def compile_native(root: Path, out_dir: Path, cache: Path | None = None) -> Path | None:
     """Compile the extension into ``out_dir``; None (with a notice on stderr) if it cannot be built.
 
     Args:
-        root: The project folder (holds ``native/plant_step.cpp``).
+        root: The project folder (holds ``native/*.cpp``).
         out_dir: Folder for the compiled module.
+        cache: Folder that keeps the objects between builds (keyed by the compiler, the flags,
+            the source and the headers), or None to compile everything afresh.
     """
     if os.environ.get("PUMA_CONTROL_BUILD_NATIVE", "1") == "0":
         print("puma-control: PUMA_CONTROL_BUILD_NATIVE=0, the compiled plant step is not built", file=sys.stderr)
@@ -81,22 +88,47 @@ def compile_native(root: Path, out_dir: Path) -> Path | None:
         return None
     assert compiler is not None and include is not None and pybind11 is not None
     target = out_dir / f"_native{sysconfig.get_config_var('EXT_SUFFIX')}"
-    command = [
-        *compiler,
+    options = [
         *FLAGS,
         f"-I{pybind11.get_include()}",
         f"-I{sysconfig.get_paths()['include']}",
         f"-I{include}",
         f"-I{include / 'eigen3'}",
-        str(root / SOURCE),
-        "-o",
-        str(target),
     ]
+    sources = sorted((root / SOURCES).glob("*.cpp"))
+    headers = b"".join(path.read_bytes() for path in sorted((root / SOURCES).glob("*.hpp")))
+    objects_dir = cache if cache is not None else Path(tempfile.mkdtemp(prefix="puma-native-objects-"))
+    objects_dir.mkdir(parents=True, exist_ok=True)
+
+    def compile_one(source: Path) -> tuple[Path, subprocess.CompletedProcess | None]:
+        key = hashlib.sha256("\0".join([*compiler, *options]).encode() + headers + source.read_bytes()).hexdigest()
+        obj = objects_dir / f"{source.stem}-{key[:16]}.o"
+        if obj.exists():
+            return obj, None
+        staged = obj.with_name(f".{os.getpid()}.{obj.name}")
+        done = subprocess.run(
+            [*compiler, *options, "-c", str(source), "-o", str(staged)], capture_output=True, text=True, check=False
+        )
+        if done.returncode == 0:
+            os.replace(staged, obj)
+        return obj, done
+
     started = time.perf_counter()
-    done = subprocess.run(command, capture_output=True, text=True, check=False)
-    if done.returncode != 0:
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        results = list(pool.map(compile_one, sources))
+    failed = [done for _, done in results if done is not None and done.returncode != 0]
+    if not failed:
+        objects = [str(obj) for obj, _ in results]
+        failed = [
+            done
+            for done in [
+                subprocess.run([*compiler, "-shared", *objects, "-o", str(target)], capture_output=True, text=True)
+            ]
+            if done.returncode != 0
+        ]
+    if failed:
         print(
-            f"puma-control: the compiled plant step did not build; using the Python step:\n{done.stderr[-3000:]}",
+            f"puma-control: the compiled plant step did not build; using the Python step:\n{failed[0].stderr[-3000:]}",
             file=sys.stderr,
         )
         return None
@@ -148,7 +180,7 @@ class NativeBuildHook(BuildHookInterface):  # type: ignore[misc,valid-type]
 
 if __name__ == "__main__":
     here = Path(__file__).resolve().parent
-    built = compile_native(here, Path(tempfile.mkdtemp(prefix="puma-native-")))
+    built = compile_native(here, Path(tempfile.mkdtemp(prefix="puma-native-")), here / "build" / "native")
     if built is not None:
         _place_in_source_tree(built, here)
     sys.exit(0 if built is not None else 1)

@@ -54,6 +54,26 @@ def test_compiled_dynamics_equal_pinocchio_on_seeded_states(name):
 
 
 @needs_native
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_compiled_frame_terms_equal_the_models_on_seeded_states(name):
+    """What the compiled task-space laws build on: pose, Jacobian, drift, H, C v + g and g."""
+    model = ROBOTS[name]
+    twin, placement = native.native_plant(model), native.frame_on_joint(model)
+    rng = np.random.default_rng(13)
+    for _ in range(20):
+        q, v = rng.uniform(-2.0, 2.0, (2, model.nv))
+        rotation, position, jacobian, drift, mass, nle, gravity = twin.frame_terms(q, v, *placement)
+        terms = model.frame_dynamics_terms(q, v)
+        _close(rotation, terms.pose[:3, :3], f"{name} rotation")
+        _close(position, terms.pose[:3, 3], f"{name} position")
+        _close(jacobian, terms.jacobian, f"{name} Jacobian")
+        _close(drift, terms.jacobian_dot_v, f"{name} J' v")
+        _close(mass, terms.mass_matrix, f"{name} H")
+        _close(nle, terms.nonlinear_effects, f"{name} C v + g")
+        _close(gravity, terms.gravity, f"{name} g")
+
+
+@needs_native
 @pytest.mark.parametrize("integrator", sorted(JOINT_STEPPERS))
 @pytest.mark.parametrize("name", sorted(ROBOTS))
 def test_compiled_step_equals_the_python_step_on_seeded_states(name, integrator):

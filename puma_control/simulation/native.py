@@ -1,9 +1,9 @@
 """The compiled plant step, ``puma_control._native``, and when the simulator may use it.
 
-The extension (``native/plant_step.cpp``, built by ``pip install .`` where a C++ compiler
-exists, see ``hatch_build.py``) does one whole integration step, RK4 or semi-implicit Euler
-with the joint torque held, in one call on Pinocchio's own algorithms, and writes the next
-row of the recorder's arrays in place. It builds its ``pinocchio::Model`` from the Python
+The extension (the C++ of ``native/``: the plant in ``plant.cpp``, the compiled laws beside
+it; built by ``pip install .`` where a C++ compiler exists, see ``hatch_build.py``) does one
+whole integration step, RK4 or semi-implicit Euler with the joint torque held, in one call on
+Pinocchio's own algorithms, and writes the next row of the recorder's arrays in place. It builds its ``pinocchio::Model`` from the Python
 model's arrays (joint kinds, axes, placements, inertias, armature, gravity), so it does not
 depend on the binary interface of the installed ``pin``.
 
@@ -120,6 +120,19 @@ def simulator_twin(simulator: Any, wanted: bool | None) -> Any | None:
     return twin
 
 
+def frame_on_joint(model: Any, frame: str | None = None) -> tuple[int, np.ndarray, np.ndarray]:
+    """Where a frame of ``model`` sits, as the compiled plant takes it: the joint it is fixed
+    to, and its placement in that joint's frame (rotation (3, 3), translation (3,) [m]).
+
+    Args:
+        model: A :class:`~puma_control.model.pinocchio_model.PinocchioModel`.
+        frame: Frame name (default: the model's end-effector frame).
+    """
+    pin_model = model.pinocchio_model
+    placed = pin_model.frames[pin_model.getFrameId(model.ee_frame if frame is None else frame)]
+    return int(placed.parentJoint), np.array(placed.placement.rotation), np.array(placed.placement.translation)
+
+
 def log_end_effector(model: Any, twin: Any, recorder: Any) -> None:
     """Fill the recorder's end-effector columns of its finished rows in one compiled pass
     (the post-run pass of :class:`~puma_control.simulation.recorder.Recorder`, compiled).
@@ -129,17 +142,8 @@ def log_end_effector(model: Any, twin: Any, recorder: Any) -> None:
         twin: Its compiled twin (:func:`native_plant`).
         recorder: The run's :class:`~puma_control.simulation.recorder.Recorder`.
     """
-    pin_model = model.pinocchio_model
-    frame = pin_model.frames[pin_model.getFrameId(model.ee_frame)]
-    placement = frame.placement
+    joint, rotation, translation = frame_on_joint(model)
     twin.frame_positions_and_velocities(
-        recorder.q,
-        recorder.v,
-        recorder.rows,
-        int(frame.parentJoint),
-        np.array(placement.rotation),
-        np.array(placement.translation),
-        recorder.ee_position,
-        recorder.ee_velocity,
+        recorder.q, recorder.v, recorder.rows, joint, rotation, translation, recorder.ee_position, recorder.ee_velocity
     )
     recorder.ee_rows = recorder.rows

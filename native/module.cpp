@@ -1,0 +1,12 @@
+// puma_control._native: the simulator's compiled plant step and laws (see
+// puma_control/simulation/native.py). Each translation unit registers its classes here.
+
+#include "law.hpp"
+#include "plant.hpp"
+
+PYBIND11_MODULE(_native, module) {
+  module.doc() = "The simulator's plant step and control laws on Pinocchio's algorithms, compiled "
+                 "(see puma_control.simulation.native)";
+  puma_native::bind_plant(module);
+  puma_native::bind_law(module);
+}
