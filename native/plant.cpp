@@ -10,6 +10,8 @@
 
 #include <pybind11/stl.h>
 
+#include "arm_model.hpp"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -21,45 +23,10 @@
 #include "pinocchio/algorithm/jacobian.hpp"
 #include "pinocchio/algorithm/kinematics.hpp"
 #include "pinocchio/algorithm/rnea.hpp"
-#include "pinocchio/multibody.hpp"
 
 namespace puma_native {
 
 namespace {
-
-// The joints of an arm of 1-DOF joints with nq == nv, and only those: every Pinocchio
-// algorithm is a visitor over the joint variant, so a short list keeps the compile short.
-template <typename Scalar, int Options>
-struct ArmJointCollectionTpl {
-  typedef pinocchio::JointModelRevoluteTpl<Scalar, Options, 0> JointModelRX;
-  typedef pinocchio::JointModelRevoluteTpl<Scalar, Options, 1> JointModelRY;
-  typedef pinocchio::JointModelRevoluteTpl<Scalar, Options, 2> JointModelRZ;
-  typedef pinocchio::JointModelRevoluteUnalignedTpl<Scalar, Options> JointModelRevoluteUnaligned;
-  typedef pinocchio::JointModelPrismaticTpl<Scalar, Options, 0> JointModelPX;
-  typedef pinocchio::JointModelPrismaticTpl<Scalar, Options, 1> JointModelPY;
-  typedef pinocchio::JointModelPrismaticTpl<Scalar, Options, 2> JointModelPZ;
-  typedef pinocchio::JointModelPrismaticUnalignedTpl<Scalar, Options> JointModelPrismaticUnaligned;
-  typedef boost::variant<JointModelRX, JointModelRY, JointModelRZ, JointModelRevoluteUnaligned, JointModelPX,
-                         JointModelPY, JointModelPZ, JointModelPrismaticUnaligned>
-      JointModelVariant;
-
-  typedef pinocchio::JointDataRevoluteTpl<Scalar, Options, 0> JointDataRX;
-  typedef pinocchio::JointDataRevoluteTpl<Scalar, Options, 1> JointDataRY;
-  typedef pinocchio::JointDataRevoluteTpl<Scalar, Options, 2> JointDataRZ;
-  typedef pinocchio::JointDataRevoluteUnalignedTpl<Scalar, Options> JointDataRevoluteUnaligned;
-  typedef pinocchio::JointDataPrismaticTpl<Scalar, Options, 0> JointDataPX;
-  typedef pinocchio::JointDataPrismaticTpl<Scalar, Options, 1> JointDataPY;
-  typedef pinocchio::JointDataPrismaticTpl<Scalar, Options, 2> JointDataPZ;
-  typedef pinocchio::JointDataPrismaticUnalignedTpl<Scalar, Options> JointDataPrismaticUnaligned;
-  typedef boost::variant<JointDataRX, JointDataRY, JointDataRZ, JointDataRevoluteUnaligned, JointDataPX, JointDataPY,
-                         JointDataPZ, JointDataPrismaticUnaligned>
-      JointDataVariant;
-};
-
-typedef pinocchio::ModelTpl<double, 0, ArmJointCollectionTpl> Model;
-typedef pinocchio::DataTpl<double, 0, ArmJointCollectionTpl> Data;
-typedef pinocchio::JointModelTpl<double, 0, ArmJointCollectionTpl> JointModel;
-typedef ArmJointCollectionTpl<double, 0> Joints;
 
 JointModel make_joint(const std::string& kind, const Eigen::Vector3d& axis) {
   if (kind == "JointModelRX") return Joints::JointModelRX();
@@ -75,12 +42,6 @@ JointModel make_joint(const std::string& kind, const Eigen::Vector3d& axis) {
 
 
 }  // namespace
-
-struct Plant::Pinocchio {
-  Model model;
-  std::unique_ptr<Data> data;
-  Matrix mass;  // symmetric copy of data->M
-};
 
 const double* checked(const Array& array, py::ssize_t size, const char* name) {
   if (array.size() != size) {

@@ -111,10 +111,13 @@ class Plant {
                            const Array& translation);
 
   ConstVectorMap map(const Array& array, const char* name) const;
+  // The plant's pinocchio::Model and Data (arm_model.hpp), for a unit that calls an
+  // algorithm this class does not wrap.
+  struct Pinocchio;
+  Pinocchio& pinocchio() { return *pin_; }
   FrameOnJoint frame_on_joint(py::ssize_t joint, const Array& rotation, const Array& translation) const;
 
  private:
-  struct Pinocchio;  // model and data, in plant.cpp
   std::unique_ptr<Pinocchio> pin_;
   Vector a1_, a2_, a3_, a4_, v2_, v3_, v4_, stage_;
   bool rk4_ = true;
