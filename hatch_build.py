@@ -61,6 +61,20 @@ def _compiler() -> list[str] | None:
     return None
 
 
+def _local_includes(source: Path) -> set[Path]:
+    """The headers of ``native/`` that ``source`` includes, directly or through another."""
+    found: set[Path] = set()
+    pending = [source]
+    while pending:
+        for line in pending.pop().read_text().splitlines():
+            if line.startswith('#include "'):
+                header = source.parent / line.split('"')[1]
+                if header.is_file() and header not in found:
+                    found.add(header)
+                    pending.append(header)
+    return found
+
+
 def compile_native(root: Path, out_dir: Path, cache: Path | None = None) -> Path | None:
     """Compile the extension into ``out_dir``; None (with a notice on stderr) if it cannot be built.
 
@@ -96,11 +110,11 @@ def compile_native(root: Path, out_dir: Path, cache: Path | None = None) -> Path
         f"-I{include / 'eigen3'}",
     ]
     sources = sorted((root / SOURCES).glob("*.cpp"))
-    headers = b"".join(path.read_bytes() for path in sorted((root / SOURCES).glob("*.hpp")))
     objects_dir = cache if cache is not None else Path(tempfile.mkdtemp(prefix="puma-native-objects-"))
     objects_dir.mkdir(parents=True, exist_ok=True)
 
     def compile_one(source: Path) -> tuple[Path, subprocess.CompletedProcess | None]:
+        headers = b"".join(path.read_bytes() for path in sorted(_local_includes(source)))
         key = hashlib.sha256("\0".join([*compiler, *options]).encode() + headers + source.read_bytes()).hexdigest()
         obj = objects_dir / f"{source.stem}-{key[:16]}.o"
         if obj.exists():

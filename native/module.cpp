@@ -3,10 +3,12 @@
 
 #include "law.hpp"
 #include "plant.hpp"
+#include "timing.hpp"
 
 PYBIND11_MODULE(_native, module) {
   module.doc() = "The simulator's plant step and control laws on Pinocchio's algorithms, compiled "
                  "(see puma_control.simulation.native)";
   puma_native::bind_plant(module);
   puma_native::bind_law(module);
+  puma_native::bind_timing(module);
 }
