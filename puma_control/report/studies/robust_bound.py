@@ -134,7 +134,7 @@ def check_constant_bound(m: Metrics) -> Verdict:
             "F scales with H^-1 J^T, and the report's Simscape arm had less effective inertia than Corke's table"
         )
     if (ours[0] > ours[1]) != (report[0] > report[1]):
-        order = "F1 > F2" if ours[0] > ours[1] else "F2 > F1"
+        order = "F1 > F2" if ours[0] > ours[1] else "F1 = F2" if ours[0] == ours[1] else "F2 > F1"
         deviations.append(f"ours has {order}, the report the opposite")
     return Verdict(
         f"F = [{joined(ours, '.4g')}] rad/s^2",
