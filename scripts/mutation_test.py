@@ -61,34 +61,51 @@ def _copy_repository(target: Path) -> None:
         raise SystemExit("pyproject.toml has a [tool.mutmut] section; this script writes its own setup.cfg")
 
 
-def top_level_functions(source: str) -> list[ast.FunctionDef | ast.AsyncFunctionDef]:
-    """The module-level function definitions of a Python source.
+def top_level_functions(source: str) -> list[tuple[str, ast.AST]]:
+    """The module-level functions and the methods of module-level classes of a Python source,
+    each with its qualified name (``function`` or ``Class.method``).
 
     Args:
         source: The module's text.
     """
-    return [node for node in ast.parse(source).body if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef)]
+    kinds = ast.FunctionDef | ast.AsyncFunctionDef
+    found: list[tuple[str, ast.AST]] = []
+    for node in ast.parse(source).body:
+        if isinstance(node, kinds):
+            found.append((node.name, node))
+        elif isinstance(node, ast.ClassDef):
+            found += [(f"{node.name}.{item.name}", item) for item in node.body if isinstance(item, kinds)]
+    return found
 
 
 def fence_other_functions(source: str, pattern: str) -> str:
-    """``source`` with every top-level function whose name does not match ``pattern`` between
-    ``# pragma: no mutate start`` and ``# pragma: no mutate end`` lines (mutmut leaves it alone).
+    """``source`` with every module-level function and every method of a module-level class
+    whose qualified name (``function`` or ``Class.method``) does not match ``pattern`` between
+    ``# pragma: no mutate start`` and ``# pragma: no mutate end`` lines (mutmut leaves it alone);
+    a class none of whose methods matches is fenced whole.
 
     Args:
         source: The module's text.
-        pattern: Regular expression (full match) of the names that stay mutated.
+        pattern: Regular expression (full match) of the qualified names that stay mutated.
 
     Raises:
         SystemExit: No function matches (a stale pattern after a rename or a split).
     """
-    functions = top_level_functions(source)
-    if not any(re.fullmatch(pattern, node.name) for node in functions):
-        raise SystemExit(f"no top-level function matches {pattern!r}")
+    if not any(re.fullmatch(pattern, name) for name, _ in top_level_functions(source)):
+        raise SystemExit(f"no top-level function or method matches {pattern!r}")
+    kinds = ast.FunctionDef | ast.AsyncFunctionDef
+    fenced: list[ast.AST] = []
+    for node in ast.parse(source).body:
+        if isinstance(node, kinds) and not re.fullmatch(pattern, node.name):
+            fenced.append(node)
+        elif isinstance(node, ast.ClassDef):
+            methods = [item for item in node.body if isinstance(item, kinds)]
+            kept = [item for item in methods if re.fullmatch(pattern, f"{node.name}.{item.name}")]
+            fenced += [item for item in methods if item not in kept] if kept else [node]
     lines = source.splitlines(keepends=True)
-    for node in sorted(functions, key=lambda node: node.lineno, reverse=True):
-        if re.fullmatch(pattern, node.name):
-            continue
-        first = min([node.lineno] + [decorator.lineno for decorator in node.decorator_list]) - 1
+    for node in sorted(fenced, key=lambda node: node.lineno, reverse=True):
+        decorators = getattr(node, "decorator_list", [])
+        first = min([node.lineno] + [decorator.lineno for decorator in decorators]) - 1
         assert node.end_lineno is not None
         lines.insert(node.end_lineno, "# pragma: no mutate end\n")
         lines.insert(first, "# pragma: no mutate start\n")
@@ -186,7 +203,7 @@ def _commit() -> str:
     return head.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
 
 
-def _prepare_and_run(group: dict, work: Path, jobs: int, fresh: bool) -> tuple[int, str]:
+def _prepare_and_run(group: dict, work: Path, jobs: int, fresh: bool, only: list[str]) -> tuple[int, str]:
     """Copy the repository to ``work``, write mutmut's configuration and run it.
 
     Args:
@@ -194,6 +211,7 @@ def _prepare_and_run(group: dict, work: Path, jobs: int, fresh: bool) -> tuple[i
         work: The folder to run in.
         jobs: mutmut's ``--max-children``.
         fresh: Empty ``work`` first (a kept folder from an earlier run).
+        only: Mutant names to run (every mutant when empty).
 
     Returns:
         mutmut's exit code and the end of its output.
@@ -212,7 +230,7 @@ def _prepare_and_run(group: dict, work: Path, jobs: int, fresh: bool) -> tuple[i
     lines += ["    no:cacheprovider"]
     (work / "setup.cfg").write_text("\n".join(lines) + "\n")
     run = subprocess.run(
-        [sys.executable, "-m", "mutmut", "run", "--max-children", str(jobs)],
+        [sys.executable, "-m", "mutmut", "run", "--max-children", str(jobs), *only],
         cwd=work,
         capture_output=True,
         text=True,
@@ -221,7 +239,65 @@ def _prepare_and_run(group: dict, work: Path, jobs: int, fresh: bool) -> tuple[i
     return run.returncode, run.stdout[-2000:] + run.stderr[-2000:]
 
 
-def run_group(group: dict, jobs: int, keep: Path | None = None, summarize_only: bool = False) -> dict:
+def mutant_key(path: str, qualified_name: str) -> str:
+    """The prefix of mutmut's names for the mutants of one function or method.
+
+    Args:
+        path: The source file, relative to the repository (``puma_control/...py``).
+        qualified_name: ``function`` or ``Class.method``.
+    """
+    module = path.removesuffix(".py").replace("/", ".")
+    cls, _, name = qualified_name.rpartition(".")
+    return f"{module}.xǁ{cls}ǁ{name}" if cls else f"{module}.x_{name}"
+
+
+def changed_functions(commit: str, path: str) -> list[str]:
+    """The qualified names of the functions and methods of ``path`` whose source differs from
+    (or is not in) the file at ``commit``.
+
+    Args:
+        commit: A commit of this repository.
+        path: The source file, relative to the repository.
+    """
+    old = subprocess.run(["git", "show", f"{commit}:{path}"], cwd=ROOT, capture_output=True, text=True)
+    before_text = old.stdout if old.returncode == 0 else ""
+    after_text = (ROOT / path).read_text()
+    before = {name: ast.get_source_segment(before_text, node) for name, node in top_level_functions(before_text)}
+    return [
+        name
+        for name, node in top_level_functions(after_text)
+        if before.get(name) != ast.get_source_segment(after_text, node)
+    ]
+
+
+def earlier_survivors(summary_file: Path, group: dict) -> tuple[list[str], str]:
+    """What to run again after an earlier run of the group: its survivors, and every mutant of
+    the functions that changed since its commit (their mutants are new).
+
+    Args:
+        summary_file: The earlier run's JSON summary (``--out``).
+        group: A group of ``mutation_groups.toml``.
+
+    Returns:
+        mutmut's mutant names and patterns (``fnmatch``), and the earlier run's commit.
+
+    Raises:
+        SystemExit: The summary has no such group.
+    """
+    earlier = {entry["group"]: entry for entry in json.loads(summary_file.read_text())}
+    if group["name"] not in earlier:
+        raise SystemExit(f"{summary_file} has no group {group['name']!r}")
+    entry = earlier[group["name"]]
+    commit = entry["commit"].removesuffix("+dirty")
+    changed = [
+        mutant_key(path, name) + "__mutmut_*" for path in group["source"] for name in changed_functions(commit, path)
+    ]
+    return sorted(entry["survivors"]) + changed, commit
+
+
+def run_group(
+    group: dict, jobs: int, keep: Path | None = None, summarize_only: bool = False, rerun: Path | None = None
+) -> dict:
     """Run mutmut on one group; return its counts, survivors and wall time.
 
     Args:
@@ -231,6 +307,9 @@ def run_group(group: dict, jobs: int, keep: Path | None = None, summarize_only: 
             folder, removed at the end, when None.
         summarize_only: Read the results of the run kept under ``keep`` again (after editing
             ``mutation_equivalent.md``) instead of running mutmut.
+        rerun: An earlier summary (``--out`` JSON) of the group: run only its survivors and
+            the mutants of the functions changed since, and count the mutants it killed as
+            killed (a function that did not change has the same mutants).
     """
     missing = [path for path in group["source"] + group["tests"] if not (ROOT / path).exists()]
     if missing:
@@ -240,10 +319,11 @@ def run_group(group: dict, jobs: int, keep: Path | None = None, summarize_only: 
         raise SystemExit("--summarize-only reads a run kept with --keep")
     with tempfile.TemporaryDirectory(prefix=f"mutation-{group['name']}-") as folder:
         work = Path(folder) if keep is None else keep / group["name"]
+        only, earlier_commit = earlier_survivors(rerun, group) if rerun is not None else ([], "")
         if summarize_only:
             exit_code, tail = 0, "(summarized again from the kept run)"
         else:
-            exit_code, tail = _prepare_and_run(group, work, jobs, fresh=keep is not None)
+            exit_code, tail = _prepare_and_run(group, work, jobs, keep is not None, only)
         listing = subprocess.run(
             [sys.executable, "-m", "mutmut", "results", "--all", "true"],
             cwd=work,
@@ -256,6 +336,8 @@ def run_group(group: dict, jobs: int, keep: Path | None = None, summarize_only: 
             name, _, status = line.strip().rpartition(": ")
             if name:
                 statuses[name] = status.strip()
+        if rerun is not None:  # the mutants not re-run were killed by the earlier run
+            statuses = {name: "killed" if status == "not checked" else status for name, status in statuses.items()}
         survivors = sorted(name for name, status in statuses.items() if status in SURVIVED)
         diffs = survivor_diffs(work, survivors)
         recorded = EQUIVALENT.read_text() if EQUIVALENT.exists() else ""
@@ -268,6 +350,7 @@ def run_group(group: dict, jobs: int, keep: Path | None = None, summarize_only: 
         return {
             "group": group["name"],
             "commit": (work / "mutation_commit.txt").read_text(),
+            "survivors_rerun_from": earlier_commit,
             "wall_time_s": round(time.monotonic() - started, 1),
             "mutants": total,
             "killed": killed,
@@ -302,12 +385,18 @@ def main() -> int:
     parser.add_argument(
         "--summarize-only", action="store_true", help="summarize the runs kept under --keep again, without running"
     )
+    parser.add_argument(
+        "--rerun-survivors",
+        type=Path,
+        default=None,
+        help="an earlier --out JSON: run only its survivors and the changed functions' mutants (the rest count as killed)",
+    )
     args = parser.parse_args()
     groups = tomllib.loads((ROOT / "scripts" / "mutation_groups.toml").read_text())["group"]
     chosen = [g for g in groups if args.groups is None or g["name"] in args.groups]
     summaries = []
     for group in chosen:
-        summary = run_group(group, args.jobs, args.keep, args.summarize_only)
+        summary = run_group(group, args.jobs, args.keep, args.summarize_only, args.rerun_survivors)
         summaries.append(summary)
         print(
             f"{summary['group']}: {summary['killed']} of {summary['mutants']} killed "
