@@ -3,6 +3,7 @@
 
 #include "law.hpp"
 #include "plant.hpp"
+#include "sliding_laws.hpp"
 #include "timing.hpp"
 
 PYBIND11_MODULE(_native, module) {
@@ -11,4 +12,5 @@ PYBIND11_MODULE(_native, module) {
   puma_native::bind_plant(module);
   puma_native::bind_law(module);
   puma_native::bind_timing(module);
+  puma_native::bind_sliding_laws(module);
 }
