@@ -210,36 +210,6 @@ int Plant::step(Array& qs, Array& vs, py::ssize_t k, const Array& tau) {
   return status(q_next, v_next);
 }
 
-py::tuple Plant::run_computed_torque(Plant& law, Array& qs, Array& vs, Array& taus, Array& tau, const Array& q_d,
-                                     const Array& v_d, const Array& a_d, const Array& kp, const Array& kd,
-                                     py::ssize_t control_steps, py::ssize_t k_begin, py::ssize_t k_end,
-                                     py::ssize_t last_row) {
-  const int n = nv();
-  if (law.nv() != n || taus.ndim() != 2 || taus.shape(1) != n || taus.shape(0) <= last_row || control_steps < 1 ||
-      q_d.ndim() != 2 || q_d.shape(1) != n || v_d.ndim() != 2 || a_d.ndim() != 2 || v_d.shape(0) != q_d.shape(0) ||
-      a_d.shape(0) != q_d.shape(0) || (last_row / control_steps) >= q_d.shape(0) || qs.shape(0) <= last_row ||
-      k_begin < 0 || k_end > last_row || k_begin > k_end) {
-    throw std::invalid_argument("run_computed_torque: inconsistent shapes or rows");
-  }
-  const ConstVectorMap gain_p = map(kp, "kp"), gain_d = map(kd, "kd");
-  VectorMap held(tau.mutable_data(), n);
-  checked(tau, n, "tau");
-  for (py::ssize_t k = k_begin; k <= k_end; ++k) {
-    if (k % control_steps == 0) {
-      const py::ssize_t m = k / control_steps;
-      ConstVectorMap q(qs.data(k, 0), n), v(vs.data(k, 0), n);
-      ConstVectorMap qd(q_d.data(m, 0), n), vd(v_d.data(m, 0), n), ad(a_d.data(m, 0), n);
-      law.stage_ = (ad - gain_d.cwiseProduct(v - vd)) - gain_p.cwiseProduct(q - qd);
-      held = law.rnea(q, v, law.stage_);
-      VectorMap(taus.mutable_data(k, 0), n) = held;
-    }
-    if (k == last_row) return py::make_tuple(k + 1, 0);
-    const int result = step(qs, vs, k, tau);
-    if (result != 0) return py::make_tuple(k + 1, result);
-  }
-  return py::make_tuple(k_end + 1, 0);
-}
-
 void Plant::frame_positions_and_velocities(const Array& qs, const Array& vs, py::ssize_t rows, py::ssize_t joint,
                                            const Array& rotation, const Array& translation, Array& positions,
                                            Array& velocities) {
@@ -308,10 +278,6 @@ void bind_plant(py::module_& module) {
            py::arg("translation"))
       .def("configure", &Plant::configure, py::arg("integrator"), py::arg("dt"), py::arg("max_speed"),
            py::arg("lower"), py::arg("upper"))
-      .def("run_computed_torque", &Plant::run_computed_torque, py::arg("law"), py::arg("qs").noconvert(),
-           py::arg("vs").noconvert(), py::arg("taus").noconvert(), py::arg("tau").noconvert(), py::arg("q_d"),
-           py::arg("v_d"), py::arg("a_d"), py::arg("kp"), py::arg("kd"), py::arg("control_steps"), py::arg("k_begin"),
-           py::arg("k_end"), py::arg("last_row"))
       .def("frame_positions_and_velocities", &Plant::frame_positions_and_velocities, py::arg("qs"), py::arg("vs"),
            py::arg("rows"), py::arg("joint"), py::arg("rotation"), py::arg("translation"),
            py::arg("positions").noconvert(), py::arg("velocities").noconvert())

@@ -99,10 +99,6 @@ class Plant {
   Array rnea_py(const Array& q, const Array& v, const Array& a);
   // Rows k -> k + 1 of qs and vs (shape (rows, nv)); returns status().
   int step(Array& qs, Array& vs, py::ssize_t k, const Array& tau);
-  py::tuple run_computed_torque(Plant& law, Array& qs, Array& vs, Array& taus, Array& tau, const Array& q_d,
-                                const Array& v_d, const Array& a_d, const Array& kp, const Array& kd,
-                                py::ssize_t control_steps, py::ssize_t k_begin, py::ssize_t k_end,
-                                py::ssize_t last_row);
   void frame_positions_and_velocities(const Array& qs, const Array& vs, py::ssize_t rows, py::ssize_t joint,
                                       const Array& rotation, const Array& translation, Array& positions,
                                       Array& velocities);

@@ -56,7 +56,10 @@ CASES = {"hybrid": (_hybrid, 2.5), "parallel": (_parallel, 3.5)}
 def final_contact_force(make, duration: float, *, flip_sensor: bool = False) -> float:
     """Mean force the tool applies to the wall along the push over the last 0.2 s, in [N]."""
     setup = force_study_setup()
-    simulator = Simulator(load_puma("planar"), make(), dt=DT, environment=[setup.wall()])
+    # The planted bug is in the Python loop's sensor, so that run is the Python one; the
+    # compiled sensor gives the Python one's readings (tests/test_native_environment.py).
+    native = False if flip_sensor else None
+    simulator = Simulator(load_puma("planar"), make(), dt=DT, environment=[setup.wall()], native=native)
     sensor = contextlib.nullcontext()
     if flip_sensor:
         measure = simulator_module.sensed_measurement

@@ -173,11 +173,15 @@ def test_divergence_and_joint_limit_errors_are_the_same_with_either_step():
     _assert_same_runs(warned[0], warned[1], "joint limits warn")
 
 
+class _OwnSpringWall(SpringWall):
+    """A subclass: its methods are the user's, so the environment integrates in Python."""
+
+
 def test_the_python_step_is_used_where_the_compiled_one_does_not_apply():
     plant = ROBOTS["puma 3-DOF"]
     q0 = plant.named_configurations["qn"]
     friction = PlantEffects(friction=JointFriction(np.full(3, 0.5), np.full(3, 1.0), np.full(3, -1.0)))
-    wall = [SpringWall(plant.frame_position(q0) + [0.05, 0.0, 0.0], [-1.0, 0.0, 0.0])]
+    wall = [_OwnSpringWall(plant.frame_position(q0) + [0.05, 0.0, 0.0], [-1.0, 0.0, 0.0])]
     for options in ({"effects": friction}, {"environment": wall}, {"joint_limits": "spring"}):
         assert not Simulator(plant, _JointPD(q0), **options).uses_native_step
         with pytest.raises(InvalidInputError, match="compiled plant step does not apply"):
@@ -207,11 +211,35 @@ def test_the_compiled_computed_torque_loop_gives_the_python_rows(name, control_p
     python, compiled = _pair(plant, lambda: ComputedTorque(plant, reference), control_period=control_period)
     calls = []
     compiled_result = compiled.run(0.3, q0, progress=lambda done, total: calls.append(done))
-    assert compiled_law(compiled, 300) is not None  # the law itself ran compiled
+    assert compiled_law(compiled) is not None  # the law itself ran compiled
     _assert_same_runs(python.run(0.3, q0), compiled_result, f"{name} computed torque")
     assert 50 <= len(calls) <= 110 and calls[-1] == pytest.approx(0.3)
     for key, value in python.controller.telemetry().items():  # the controller ends in the same state
         _close(compiled.controller.telemetry()[key], value, key)
+
+
+@needs_native
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_the_compiled_loop_clips_to_the_torque_limit_as_python_does(name):
+    plant = ROBOTS[name]
+    q0 = 0.5 * (np.asarray(plant.lower_position_limit) + np.asarray(plant.upper_position_limit))
+    reference = MinimumJerk(q0, q0 + 0.3, 0.1)
+    limit = PlantEffects(torque_limit=np.full(plant.nv, 5.0))
+    python, compiled = _pair(plant, lambda: ComputedTorque(plant, reference, kp=400.0, kd=40.0), effects=limit)
+    expected, result = python.run(0.2, q0), compiled.run(0.2, q0)
+    assert compiled_law(compiled) is not None  # the law ran compiled
+    assert (np.abs(expected.tau) == 5.0).any() and (expected.tau != expected.tau_command).any()  # it did clip
+    _assert_same_runs(expected, result, f"{name} torque limit")
+
+
+def test_noise_and_delay_run_the_python_update():
+    plant = ROBOTS["puma 3-DOF"]
+    q0 = plant.named_configurations["qn"]
+    reference = MinimumJerk(q0, q0 + 0.2, 0.2)
+    for effects in (PlantEffects(noise=MeasurementNoise(1e-4, 1e-3, seed=5)), PlantEffects(control_delay=1)):
+        simulator = Simulator(plant, ComputedTorque(plant, reference), effects=effects)
+        simulator.controller.prepare(np.arange(0, 301) * 1e-3)
+        assert compiled_law(simulator) is None
 
 
 class _OwnComputedTorque(ComputedTorque):

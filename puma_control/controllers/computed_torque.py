@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from puma_control.controllers.base import Measurement, diagonal_of, gain_matrix
+from puma_control.controllers.compiled_spec import CompiledLaw, FinalControl, NativeKit
 from puma_control.controllers.joint_space_base import JointSpaceController
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory
@@ -66,24 +67,30 @@ class ComputedTorque(JointSpaceController):
         # H u + C v + g in one RNEA call.
         return self._dynamics.inverse_dynamics(q, v, u)
 
-    def compiled_law(self) -> dict[str, object] | None:
-        """What the simulator's compiled loop needs to run this law itself
-        (:mod:`puma_control.simulation.compiled_law`): the model, the diagonal gains and the
-        prepared reference table; None for a subclass (whose update may differ), matrix
-        gains, continuous joints or a reference not prepared for the run."""
+    def compiled_law(self, native: NativeKit) -> CompiledLaw | None:
+        """This law compiled, for the simulator's compiled loop
+        (:mod:`puma_control.simulation.compiled_law`); None for a subclass (whose update may
+        differ), matrix gains, continuous joints, a model without a compiled twin or a
+        reference not prepared for the run.
+
+        Args:
+            native: The compiled extension and the compiled twin of a model.
+        """
         if type(self) is not ComputedTorque or self._samples is None or self._nq != self._nv:
             return None
         if self._kp_diagonal is None or self._kd_diagonal is None:
             return None
+        twin = native.plant(self.model)
+        if twin is None:
+            return None
         q_d, v_d, a_d = self._samples.table()
-        return {
-            "model": self.model,
-            "kp": self._kp_diagonal,
-            "kd": self._kd_diagonal,
-            "q_d": q_d,
-            "v_d": v_d,
-            "a_d": a_d,
-        }
+        law = native.module.ComputedTorqueLaw(twin, q_d, v_d, a_d, self._kp_diagonal, self._kd_diagonal)
+        n = self._nv
+        return CompiledLaw(law, self.model, (("q_desired", (n,)), ("q_error", (n,))), finish=self._finish_compiled)
+
+    def _finish_compiled(self, law: object, last: FinalControl) -> None:
+        """The telemetry of the last compiled update, as after the same updates in Python."""
+        self._desired, self._error = last.telemetry["q_desired"].copy(), last.telemetry["q_error"].copy()
 
     def describe(self) -> dict[str, object]:
         """The gains and the model name, as plain values."""

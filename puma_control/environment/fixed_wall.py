@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from puma_control.environment.base import EndEffectorState
+from puma_control.environment.compiled_spec import WALL_LOG, CompiledElement, wall_element
 from puma_control.environment.penalty import (
     DEFAULT_CONTACT_STIFFNESS,
     ContactState,
@@ -109,6 +110,11 @@ class PenaltyWall(SurfaceProperties):
             "force": contact.force,
             "in_contact": float(contact.in_contact),
         }
+
+    def compiled_element(self) -> CompiledElement | None:
+        """This wall for the compiled step (:mod:`puma_control.environment.compiled_spec`);
+        None for a subclass."""
+        return wall_element("fixed", self, WALL_LOG) if type(self) is PenaltyWall else None
 
     def __repr__(self) -> str:
         return (

@@ -133,6 +133,11 @@ class PenaltyContact:
         self.point.flags.writeable = False
         self._height = float(self.point @ self.normal)  # p_w . n
 
+    @property
+    def height(self) -> float:
+        """``point . normal``, in [m]: the plane's distance from the origin along the normal."""
+        return self._height
+
     def evaluate(self, ee: EndEffectorState, offset: float = 0.0, offset_rate: float = 0.0) -> ContactState:
         """Depth, depth rate and normal force for the end-effector against the plane.
 

@@ -50,6 +50,7 @@ from abc import ABC, abstractmethod
 import numpy as np
 
 from puma_control.environment.base import EndEffectorState
+from puma_control.environment.compiled_spec import BODY_LOG, CompiledElement, wall_element
 from puma_control.environment.penalty import (
     DEFAULT_CONTACT_STIFFNESS,
     ContactState,
@@ -103,6 +104,17 @@ class _WallBody(SurfaceProperties, ABC):
     def contact_state(self, ee: EndEffectorState, state: np.ndarray) -> ContactState:
         """Depth, depth rate and normal force for the wall state ``[s, s_dot]``."""
         return self.surface.evaluate(ee, float(state[0]), float(state[1]))
+
+    def compiled_element(self) -> CompiledElement | None:
+        """This wall for the compiled step (:mod:`puma_control.environment.compiled_spec`);
+        None for a subclass."""
+        if type(self) is SpringWall:
+            return wall_element("spring", self, BODY_LOG)
+        return (
+            wall_element("prescribed", self, (*BODY_LOG, ("applied_force", ())))
+            if type(self) is PrescribedForceWall
+            else None
+        )
 
     @abstractmethod
     def _acceleration(self, t: float, s: float, s_dot: float, force: float) -> float:

@@ -11,9 +11,10 @@ from __future__ import annotations
 import numpy as np
 
 from puma_control.environment.base import EndEffectorState
+from puma_control.environment.compiled_spec import WRENCH_LOG, CompiledElement
 from puma_control.environment.penalty import check_name
 from puma_control.errors import InvalidInputError
-from puma_control.trajectories.profiles import ProfileLike, as_profile
+from puma_control.trajectories.profiles import ProfileLike, as_profile, compiled_profile
 
 __all__ = ["FRAMES", "AppliedWrench"]
 
@@ -119,6 +120,16 @@ class AppliedWrench:
         """
         out = self.wrench(t, ee)
         return {"force": out[:3].copy(), "torque": out[3:].copy()}
+
+    def compiled_element(self) -> CompiledElement | None:
+        """This wrench for the compiled step (:mod:`puma_control.environment.compiled_spec`);
+        None for a subclass or a profile without a compiled form."""
+        profile = compiled_profile(self.profile) if type(self) is AppliedWrench else None
+        if profile is None or profile.values.shape[1] not in (3, 6) or self.frame not in FRAMES:
+            return None
+        return CompiledElement(
+            "wrench", WRENCH_LOG, contact=bool(self.contact), profile=profile, ee_axes=self.frame == "ee"
+        )
 
     def __repr__(self) -> str:
         return f"AppliedWrench({self.profile!r}, frame={self.frame!r}, name={self.name!r}, contact={self.contact})"

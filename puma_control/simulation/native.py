@@ -7,8 +7,9 @@ Pinocchio's own algorithms, and writes the next row of the recorder's arrays in 
 model's arrays (joint kinds, axes, placements, inertias, armature, gravity), so it does not
 depend on the binary interface of the installed ``pin``.
 
-It covers fixed-base arms of revolute and prismatic joints (``nq == nv``) without friction,
-end stops or environment; everything else runs the Python step of
+It covers fixed-base arms of revolute and prismatic joints (``nq == nv``) without friction or
+end stops, with or without an environment of the package's own elements
+(:mod:`puma_control.simulation.native_environment`); everything else runs the Python step of
 :mod:`puma_control.simulation.integrators`, which stays the reference implementation (the
 tests hold the two equal). ``PUMA_CONTROL_NATIVE=0`` in the environment turns the compiled
 step off.
@@ -110,14 +111,32 @@ def simulator_twin(simulator: Any, wanted: bool | None) -> Any | None:
     Raises:
         InvalidInputError: ``wanted`` is True and the compiled step does not apply.
     """
-    applies = not simulator.environment and simulator.effects.friction is None and simulator._stops is None
+    applies = (
+        compiled_elements(simulator.environment) and simulator.effects.friction is None and simulator._stops is None
+    )
     twin = native_plant(simulator.plant) if wanted is not False and applies else None
     if wanted is True and twin is None:
         raise InvalidInputError(
-            f"the compiled plant step does not apply here ({native_status()}; it needs no environment, friction or "
-            "end stops, and revolute or prismatic joints); pass native=None to fall back to the Python step"
+            f"the compiled plant step does not apply here ({native_status()}; it needs no friction or end stops, "
+            "revolute or prismatic joints, and an environment of the package's own elements); pass native=None "
+            "to fall back to the Python step"
         )
     return twin
+
+
+def compiled_elements(environment: Any) -> bool:
+    """Whether every element of ``environment`` describes itself for the compiled step
+    (``compiled_element()``, :mod:`puma_control.environment.compiled_spec`; true without
+    elements).
+
+    Args:
+        environment: An :class:`~puma_control.environment.Environment`.
+    """
+    for element in environment.elements:
+        describe = getattr(element, "compiled_element", None)
+        if not callable(describe) or describe() is None:
+            return False
+    return True
 
 
 def frame_on_joint(model: Any, frame: str | None = None) -> tuple[int, np.ndarray, np.ndarray]:

@@ -1,5 +1,6 @@
-"""The simulator's loop for a plant without environment, friction or end stops whose plant
-step is compiled (:mod:`puma_control.simulation.native`).
+"""The simulator's loop for a plant without friction or end stops whose plant step is compiled
+(:mod:`puma_control.simulation.native`); a compiled law or an environment runs the loops of
+:mod:`puma_control.simulation.native_law_loop`.
 
 It is the loop of :meth:`~puma_control.simulation.Simulator.run` with the integration step,
 the divergence check and the joint-limit check done in one call that writes the next row of
@@ -16,9 +17,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from puma_control.controllers.base import Measurement
-from puma_control.simulation.compiled_law import compiled_law, run_compiled_law
+from puma_control.errors import InvalidInputError
+from puma_control.simulation.compiled_law import compiled_law
 from puma_control.simulation.control_step import control_torques
 from puma_control.simulation.native import log_end_effector
+from puma_control.simulation.native_environment import compiled_environment
+from puma_control.simulation.native_law_loop import run_compiled_law, run_python_law_in_environment
 from puma_control.simulation.recorder import Recorder
 from puma_control.simulation.run_record import sensed_measurement
 from puma_control.simulation.step_status import after_step
@@ -50,12 +54,20 @@ def run_native_loop(
     n, limits = simulator.plant.nv, simulator.joint_limits
     lower, upper = limits.position_bounds(n) if limits is not None else (np.full(n, -np.inf), np.full(n, np.inf))
     native.configure(simulator.integrator, simulator.dt, simulator.max_joint_speed, lower, upper)
-    spec = compiled_law(simulator, steps)
-    if spec is not None:  # the package's computed torque: the law compiled too
-        run_compiled_law(simulator, native, spec, recorder, steps, t0, progress, clock)
+    environment = compiled_environment(simulator.environment, simulator.plant) if simulator.environment else None
+    if simulator.environment and environment is None:
+        raise InvalidInputError(
+            "an environment element lost its compiled form after the simulator was made; make a new Simulator"
+        )
+    spec = compiled_law(simulator)
+    if spec is not None:  # a controller with a compiled twin: the law compiled too
+        run_compiled_law(simulator, native, spec, environment, recorder, steps, t0, progress, clock)
+    elif environment is not None:
+        run_python_law_in_environment(simulator, native, environment, recorder, steps, t0, progress, clock)
     else:
         _run_python_law(simulator, native, recorder, steps, t0, progress, clock)
-    log_end_effector(simulator.plant, native, recorder)
+    if environment is None:  # with one, the loop recorded the end-effector at every row
+        log_end_effector(simulator.plant, native, recorder)
 
 
 def _run_python_law(

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -12,6 +13,23 @@ from puma_control.errors import InvalidInputError
 
 Value = float | np.ndarray
 """A profile's value: a float, or an array of shape ``(n,)``."""
+
+
+class CompiledProfile(NamedTuple):
+    """A profile as the simulator's compiled step takes it (``native/environment.hpp``;
+    :func:`~puma_control.trajectories.profiles.compiled_profile` makes it).
+
+    Attributes:
+        kind: ``"constant"``, ``"ramp"`` or ``"steps"``.
+        times: A ramp's ``[t_start, t_end]`` or the switching times of steps, in [s].
+        values: One row per value, each of the profile's size (1 for a scalar): the constant;
+            a ramp's start value, end value and rate per second; the value before the first
+            switching time, then the value from each on.
+    """
+
+    kind: str
+    times: np.ndarray
+    values: np.ndarray
 
 
 def as_profile_value(value: object, name: str) -> np.ndarray:

@@ -40,6 +40,7 @@ from numpy.typing import ArrayLike
 
 from puma_control.errors import InvalidInputError
 from puma_control.trajectories.profile_base import (
+    CompiledProfile,
     Profile,
     Value,
     as_profile_value,
@@ -50,7 +51,7 @@ from puma_control.trajectories.profile_base import (
 from puma_control.trajectories.profile_steps import Step, Steps
 from puma_control.validation import as_finite_scalar
 
-__all__ = ["Constant", "Profile", "ProfileLike", "Ramp", "Step", "Steps", "as_profile"]
+__all__ = ["Constant", "Profile", "ProfileLike", "Ramp", "Step", "Steps", "as_profile", "compiled_profile"]
 
 
 class Constant(Profile):
@@ -190,3 +191,25 @@ def as_profile(
         got = "a number" if profile.shape == () else f"shape {profile.shape}"  # type: ignore[attr-defined]
         raise InvalidInputError(f"{name} must give {wanted}, got {got}; pass a profile that gives {wanted}")
     return profile
+
+
+def compiled_profile(profile: object) -> CompiledProfile | None:
+    """``profile`` for the simulator's compiled step, or None for anything but the package's
+    :class:`Constant`, :class:`Ramp`, :class:`Step` and :class:`Steps` (subclasses and other
+    callables are called in Python).
+
+    Args:
+        profile: A profile, or any callable of time.
+    """
+    kind = type(profile)
+    if kind is Constant:
+        return CompiledProfile("constant", np.zeros(0), np.reshape(profile.value, (1, -1)).astype(np.float64))  # type: ignore[attr-defined]
+    if kind is Ramp:
+        ramp: Ramp = profile  # type: ignore[assignment]
+        values = [np.reshape(value, -1) for value in (ramp._start, ramp._end, ramp._rate)]
+        return CompiledProfile("ramp", np.array([ramp.t_start, ramp.t_end]), np.array(values, dtype=np.float64))
+    if kind is Steps or kind is Step:
+        steps: Steps = profile  # type: ignore[assignment]
+        levels = np.array([np.reshape(level, -1) for level in steps._levels], dtype=np.float64)
+        return CompiledProfile("steps", np.array(steps.times, dtype=np.float64), levels)
+    return None
