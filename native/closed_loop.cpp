@@ -68,6 +68,12 @@ void ClosedLoop::set_environment(const Environment& environment, py::ssize_t joi
   observed_ = -1;
 }
 
+void ClosedLoop::record_outside(Array outside) {
+  if (outside.ndim() != 1 || outside.shape(0) != rows_) throw std::invalid_argument("outside must have one number per row");
+  outside_ = std::move(outside);
+  record_outside_ = true;
+}
+
 void ClosedLoop::hold(const Array& tau) { held_ = plant_.map(tau, "tau"); }
 
 double ClosedLoop::time(py::ssize_t k) const { return t0_ + static_cast<double>(k) * plant_.dt(); }
@@ -131,7 +137,11 @@ py::tuple ClosedLoop::run(py::ssize_t k_begin, py::ssize_t k_end) {
     }
     if (k == rows_ - 1) return py::make_tuple(k + 1, static_cast<int>(kFine));
     const int status = step(k);
-    if (status != kFine) return py::make_tuple(k + 1, status);
+    if (status == kOutsideLimits && record_outside_) {
+      outside_.mutable_data()[k + 1] = 1.0;
+    } else if (status != kFine) {
+      return py::make_tuple(k + 1, status);
+    }
   }
   return py::make_tuple(k_end + 1, static_cast<int>(kFine));
 }
@@ -147,6 +157,7 @@ void bind_closed_loop(py::module_& module) {
            py::arg("rotation"), py::arg("translation"), py::arg("state").noconvert(),
            py::arg("ee_position").noconvert(), py::arg("ee_velocity").noconvert(), py::arg("wrench").noconvert(),
            py::arg("contact_force").noconvert(), py::arg("log").noconvert(), py::keep_alive<1, 2>())
+      .def("record_outside", &ClosedLoop::record_outside, py::arg("outside").noconvert())
       .def("hold", &ClosedLoop::hold, py::arg("tau"))
       .def("observe", &ClosedLoop::observe, py::arg("k"))
       .def("run", &ClosedLoop::run, py::arg("k_begin"), py::arg("k_end"));

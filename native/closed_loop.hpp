@@ -49,6 +49,11 @@ class ClosedLoop {
                        const Array& translation, Array state, Array ee_position, Array ee_velocity, Array wrench,
                        Array contact_force, Array log);
 
+  // Joint limits in "warn" mode: a step to a state outside the limits no longer ends run();
+  // it sets outside[row] = 1 instead (outside: one number per row, zero before), for the
+  // caller to record the excursion.
+  void record_outside(Array outside);
+
   // A law run in Python: its torque [N m], held from now on (run() without a law only steps).
   void hold(const Array& tau);
 
@@ -77,6 +82,8 @@ class ClosedLoop {
   std::unique_ptr<EnvironmentStep> environment_;
   py::ssize_t observed_ = -1;  // the row whose interaction environment_ holds
   Array state_, ee_position_, ee_velocity_, wrench_, contact_force_, log_;
+  Array outside_;
+  bool record_outside_ = false;
 };
 
 void bind_closed_loop(py::module_& module);

@@ -164,6 +164,8 @@ def test_both_integrators_and_control_periods_give_the_python_rows(integrator):
         make = lambda: cls(plant, reference, kp=400.0, kd=40.0)  # noqa: E731,B023
         python, compiled = _pair(plant, make, elements, integrator=integrator, control_period=3e-3)
         _assert_same_runs(python.run(0.3, q0), compiled.run(0.3, q0), f"{integrator}")
+        # a later start: the profiles' times are the run's, t0 + k dt and the stage times
+        _assert_same_runs(python.run(0.2, q0, t0=0.0755), compiled.run(0.2, q0, t0=0.0755), f"{integrator} t0")
 
 
 def _random_ee(rng):

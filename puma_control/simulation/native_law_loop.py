@@ -40,6 +40,29 @@ def _closed_loop(simulator: Simulator, twin: Any, recorder: Recorder, t0: float)
     )
 
 
+def _watch_limits(simulator: Simulator, loop: Any, recorder: Recorder) -> np.ndarray | None:
+    """In ``"warn"`` mode, the row flags the loop sets for states outside the joint limits (so
+    that an excursion does not end each chunk after one row); None otherwise."""
+    limits = simulator.joint_limits
+    if limits is None or limits.mode == "error":
+        return None
+    outside = np.zeros(recorder.t.shape[0])
+    loop.record_outside(outside)
+    return outside
+
+
+def _record_outside(
+    simulator: Simulator, outside: np.ndarray | None, recorder: Recorder, begin: int, end: int, t0: float
+) -> None:
+    """Record the excursions of the flagged rows ``begin..end`` as the Python loop's check of
+    each new row does, at its time ``t + dt``."""
+    if outside is None or simulator.joint_limits is None:
+        return
+    dt = simulator.dt
+    for row in np.flatnonzero(outside[begin : end + 1]) + begin:
+        simulator.joint_limits.check((t0 + (int(row) - 1) * dt) + dt, recorder.q[row])
+
+
 def _check(simulator: Simulator, status: int, row: int, t0: float, recorder: Recorder) -> None:
     """Raise or record what a chunk that ended at ``row`` with ``status`` means."""
     dt = simulator.dt
@@ -92,11 +115,14 @@ def run_compiled_law(
         loop.observe(0)
     simulator.controller.reset(t0, _measurement(recorder, 0, t0, environment))
     chunk, row = max(1, steps // 100), 0
+    outside = _watch_limits(simulator, loop, recorder)
     try:
         while row <= steps:
             clock[0] = t0 + row * dt
+            begin = row
             row, status = loop.run(row, min(row + chunk, steps))
             recorder.rows = row
+            _record_outside(simulator, outside, recorder, begin + 1, min(row, steps), t0)
             if progress is not None:
                 progress(min(row - 1, steps) * dt, steps * dt)
             if status:  # the error's partial result gets every column of the rows so far
@@ -184,6 +210,7 @@ def run_python_law_in_environment(
     loop = _closed_loop(simulator, twin, recorder, t0)
     environment.attach(loop, recorder)
     report_every = max(1, steps // 100) if progress is not None else steps + 1
+    outside = _watch_limits(simulator, loop, recorder)
     k = 0
     try:
         while k <= steps:
@@ -198,6 +225,7 @@ def run_python_law_in_environment(
                 loop.hold(control_torques(simulator, k, t, measurement, recorder))
             row, status = loop.run(k, min((k // every + 1) * every - 1, steps))
             recorder.rows = row
+            _record_outside(simulator, outside, recorder, k + 1, min(row, steps), t0)
             if progress is not None:
                 for done in range(k, row):
                     if done % report_every == 0 or done == steps:
