@@ -73,6 +73,8 @@ SETS = {
     "fractions": (0.01, 0.99),
     "units": (0.5, 4.0),
     "large": (20.0, 2000.0),
+    "tiny": (1e-6, 9e-6),  # numbers shown in exponent notation
+    "nan": (math.nan, math.nan),  # a metric that could not be computed
 }
 
 
@@ -101,6 +103,10 @@ def test_every_verdict_text_is_the_pinned_one(name):
     assert set(pinned) == set(CLAIMS), "a claim was added or removed: regenerate the pin and review it"
     for key, shown in verdicts(*SETS[name]).items():
         assert shown == pinned[key], f"{key} on the {name!r} metrics shows something else than pinned"
+
+
+def test_no_claim_passes_on_metrics_that_could_not_be_computed():
+    assert not [key for key, shown in verdicts(*SETS["nan"]).items() if shown["passed"]]
 
 
 # ----------------------------------------------------------------------------------------
@@ -253,6 +259,11 @@ def test_c21_tolerances_hold_to_the_last_bit():
 
     zeta_inside, zeta_beyond = around_the_edge(zeta, ZETA_TOLERANCE)
     overshoot_inside, overshoot_beyond = around_the_edge(overshoot, OVERSHOOT_TOLERANCE)
+    # next to each other: no double lies exactly on either edge
+    assert (math.nextafter(zeta_inside, math.inf), math.nextafter(overshoot_inside, math.inf)) == (
+        zeta_beyond,
+        overshoot_beyond,
+    )
     assert passes(zeta, overshoot) and passes(zeta_inside, overshoot_inside)
     assert not passes(zeta_beyond, overshoot)
     assert not passes(zeta, overshoot_beyond)
