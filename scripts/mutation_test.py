@@ -94,21 +94,31 @@ def fence_other_functions(source: str, pattern: str) -> str:
     if not any(re.fullmatch(pattern, name) for name, _ in top_level_functions(source)):
         raise SystemExit(f"no top-level function or method matches {pattern!r}")
     kinds = ast.FunctionDef | ast.AsyncFunctionDef
-    fenced: list[ast.AST] = []
-    for node in ast.parse(source).body:
+    fenced: list[tuple[ast.AST, bool]] = []  # (node, last statement of its body)
+    module = ast.parse(source).body
+    for node in module:
         if isinstance(node, kinds) and not re.fullmatch(pattern, node.name):
-            fenced.append(node)
+            fenced.append((node, node is module[-1]))
         elif isinstance(node, ast.ClassDef):
             methods = [item for item in node.body if isinstance(item, kinds)]
             kept = [item for item in methods if re.fullmatch(pattern, f"{node.name}.{item.name}")]
-            fenced += [item for item in methods if item not in kept] if kept else [node]
+            if not kept:
+                fenced.append((node, node is module[-1]))
+            else:
+                fenced += [(item, item is node.body[-1]) for item in methods if item not in kept]
     lines = source.splitlines(keepends=True)
-    for node in sorted(fenced, key=lambda node: node.lineno, reverse=True):
+    for node, last in sorted(fenced, key=lambda item: item[0].lineno, reverse=True):
         decorators = getattr(node, "decorator_list", [])
         first = min([node.lineno] + [decorator.lineno for decorator in decorators]) - 1
+        indent = " " * node.col_offset
         assert node.end_lineno is not None
-        lines.insert(node.end_lineno, "# pragma: no mutate end\n")
-        lines.insert(first, "# pragma: no mutate start\n")
+        if last:
+            # mutmut reads a pragma from the lines before a statement; after the last one of a
+            # body it would belong to the next outer statement, so fence the rest of the body
+            lines.insert(first, f"{indent}# pragma: no mutate block\n")
+        else:
+            lines.insert(node.end_lineno, f"{indent}# pragma: no mutate end\n")
+            lines.insert(first, f"{indent}# pragma: no mutate start\n")
     return "".join(lines)
 
 
@@ -288,6 +298,8 @@ def earlier_survivors(summary_file: Path, group: dict) -> tuple[list[str], str]:
     if group["name"] not in earlier:
         raise SystemExit(f"{summary_file} has no group {group['name']!r}")
     entry = earlier[group["name"]]
+    if entry["statuses"].get("not checked"):
+        raise SystemExit(f"{summary_file}: the group's earlier run did not check every mutant; run it whole or --only")
     commit = entry["commit"].removesuffix("+dirty")
     changed = [
         mutant_key(path, name) + "__mutmut_*" for path in group["source"] for name in changed_functions(commit, path)
@@ -296,7 +308,12 @@ def earlier_survivors(summary_file: Path, group: dict) -> tuple[list[str], str]:
 
 
 def run_group(
-    group: dict, jobs: int, keep: Path | None = None, summarize_only: bool = False, rerun: Path | None = None
+    group: dict,
+    jobs: int,
+    keep: Path | None = None,
+    summarize_only: bool = False,
+    rerun: Path | None = None,
+    patterns: list[str] | None = None,
 ) -> dict:
     """Run mutmut on one group; return its counts, survivors and wall time.
 
@@ -310,6 +327,9 @@ def run_group(
         rerun: An earlier summary (``--out`` JSON) of the group: run only its survivors and
             the mutants of the functions changed since, and count the mutants it killed as
             killed (a function that did not change has the same mutants).
+        patterns: Run only the mutants whose names match one of these ``fnmatch`` patterns
+            (for example ``puma_control.analysis.step_metrics.*``); the counts are then of
+            those mutants alone, and ``not_run`` says how many others the group has.
     """
     missing = [path for path in group["source"] + group["tests"] if not (ROOT / path).exists()]
     if missing:
@@ -319,7 +339,7 @@ def run_group(
         raise SystemExit("--summarize-only reads a run kept with --keep")
     with tempfile.TemporaryDirectory(prefix=f"mutation-{group['name']}-") as folder:
         work = Path(folder) if keep is None else keep / group["name"]
-        only, earlier_commit = earlier_survivors(rerun, group) if rerun is not None else ([], "")
+        only, earlier_commit = earlier_survivors(rerun, group) if rerun is not None else (list(patterns or []), "")
         if summarize_only:
             exit_code, tail = 0, "(summarized again from the kept run)"
         else:
@@ -338,6 +358,10 @@ def run_group(
                 statuses[name] = status.strip()
         if rerun is not None:  # the mutants not re-run were killed by the earlier run
             statuses = {name: "killed" if status == "not checked" else status for name, status in statuses.items()}
+        not_run = 0
+        if patterns:  # count the selected mutants only
+            selected = {name: status for name, status in statuses.items() if status != "not checked"}
+            not_run, statuses = len(statuses) - len(selected), selected
         survivors = sorted(name for name, status in statuses.items() if status in SURVIVED)
         diffs = survivor_diffs(work, survivors)
         recorded = EQUIVALENT.read_text() if EQUIVALENT.exists() else ""
@@ -351,6 +375,8 @@ def run_group(
             "group": group["name"],
             "commit": (work / "mutation_commit.txt").read_text(),
             "survivors_rerun_from": earlier_commit,
+            "selected": list(patterns or []),
+            "not_run": not_run,
             "wall_time_s": round(time.monotonic() - started, 1),
             "mutants": total,
             "killed": killed,
@@ -391,12 +417,15 @@ def main() -> int:
         default=None,
         help="an earlier --out JSON: run only its survivors and the changed functions' mutants (the rest count as killed)",
     )
+    parser.add_argument("--only", nargs="*", default=None, help="fnmatch patterns of the mutant names to run")
     args = parser.parse_args()
+    if args.only and args.rerun_survivors:
+        parser.error("--only and --rerun-survivors exclude each other")
     groups = tomllib.loads((ROOT / "scripts" / "mutation_groups.toml").read_text())["group"]
     chosen = [g for g in groups if args.groups is None or g["name"] in args.groups]
     summaries = []
     for group in chosen:
-        summary = run_group(group, args.jobs, args.keep, args.summarize_only, args.rerun_survivors)
+        summary = run_group(group, args.jobs, args.keep, args.summarize_only, args.rerun_survivors, args.only)
         summaries.append(summary)
         print(
             f"{summary['group']}: {summary['killed']} of {summary['mutants']} killed "
