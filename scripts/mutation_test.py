@@ -13,16 +13,26 @@ Usage (ONE worker and lowest priority on a shared machine)::
     python scripts/mutation_test.py --groups metrics --keep /tmp/mut --summarize-only   # after editing
                                                                                         # mutation_equivalent.md
 
-``mutmut run`` inside a kept folder (``/tmp/mut/<group>``) resumes an interrupted run.
+``mutmut run`` inside a kept folder (``/tmp/mut/<group>``) resumes an interrupted run. After new
+tests, run only what the last run left, from its summary (``scripts/mutation_runs/<group>.json``
+holds the last one of each group): its survivors, plus every mutant of the functions changed
+since its commit; the mutants it killed count as killed::
+
+    nice -n 19 python scripts/mutation_test.py --groups claims --keep /tmp/mut --out claims.json
+        --rerun-survivors scripts/mutation_runs/claims.json          # (one line)
+
+``--only 'puma_control.analysis.step_metrics.*'`` runs the mutants matching ``fnmatch`` patterns.
 
 Needs ``pip install mutmut`` (3.x). Not part of CI; how long it takes, measured with one worker
 under ``nice -n 19`` on the 2-core development machine:
 
 - an idle machine: about 70 mutants a minute (the metrics group of 204 mutants: 3 min);
 - a machine loaded by other work (load average 7-10): 15-30 mutants a minute;
-- the groups' sizes: claims 1014 mutants, metrics 1343, so both together take about 35 min
-  idle and 1.5-2.5 h loaded; the environment, controllers and simulator groups run their
-  simulation tests per mutant and take longer still.
+- the groups' sizes: claims 1021 mutants, metrics 1343, environment 442, controllers 774,
+  simulator 751; claims and metrics together take about 35 min idle and 1.5-2.5 h loaded;
+  the controllers and simulator groups run simulations per mutant: at load 10-12 the
+  controllers group ran 5-8 mutants a minute, and mutmut's first pass over the simulator's
+  tests (it traces every call of the mutated loop) takes about 10 min before any mutant.
 """
 
 from __future__ import annotations

@@ -243,3 +243,18 @@ def test_sliding_robust_matrices_form_with_a_bound_of_q_alone():
         controller.reset(0.0, Measurement(0.0, q, v))
         torques.append(controller.update(0.01, Measurement(0.01, q, v)))
     close(torques[1], torques[0])
+
+
+def test_sliding_robust_accepts_a_zero_bound_and_rejects_a_negative_one():
+    """F = 0 on a joint is a bound (no disturbance expected there); F < 0 is not."""
+    from puma_control.controllers import SlidingRobust
+    from puma_control.errors import InvalidInputError
+
+    model = load_puma("planar")
+    q, v = np.array([0.2, -0.3, 0.4]), np.array([0.1, 0.0, -0.2])
+    zero = SlidingRobust(model, reference(model.nv), lambda q: np.array([0.0, 1.0, 0.0]), lam=8.0, eta=0.5)
+    zero.reset(0.0, Measurement(0.0, q, v))
+    assert np.isfinite(zero.update(0.01, Measurement(0.01, q, v))).all()
+    negative = SlidingRobust(model, reference(model.nv), lambda q: np.array([0.0, -1.0, 0.0]), lam=8.0, eta=0.5)
+    with pytest.raises(InvalidInputError, match="the bound must return finite values >= 0"):
+        negative.reset(0.0, Measurement(0.0, q, v))
