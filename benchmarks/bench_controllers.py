@@ -12,6 +12,12 @@ every contender once), so a slow spell of a shared machine hits them all.
 Each timing takes ``--repeats`` batches of ``--calls`` calls after a warm-up and reports the
 median and the 90th percentile of the per-call time.
 
+Where a controller has a compiled law (``compiled_law``, see
+``puma_control/simulation/compiled_law.py``), its compiled update is timed too, inside the
+extension (``puma_control._native.law_update_seconds``), against one RNEA timed the same way
+(``rnea_seconds``): the ``compiled x RNEA`` column, free of the Python call overhead that
+neither pays inside the compiled loop.
+
 The issue's goals: computed torque <= 5x RNEA, robust with state-varying F <= 15x, adaptive
 <= 20x, every task-space controller <= 20x, and every update <= 1.5x its minimal version.
 """
@@ -38,7 +44,8 @@ from puma_control.controllers.report_settings import (
 )
 from puma_control.report.setups import report_joint_trajectory
 from puma_control.simulation import Simulator
-from puma_control.simulation.native import native_status
+from puma_control.simulation.compiled_law import NATIVE_KIT
+from puma_control.simulation.native import native_available, native_plant, native_status
 from puma_control.trajectories import Constant
 
 
@@ -85,6 +92,30 @@ def minimal_factories(model, reference, controllers):
     }
 
 
+def compiled_update_ratios(model, controllers, q, v, a, force, times, calls, repeats) -> dict[str, float]:
+    """Median over ``repeats`` batches of (compiled update time / compiled RNEA time), both
+    timed inside the extension, per controller name that has a compiled law (none where the
+    extension is not installed)."""
+    twin = native_plant(model) if native_available() else None
+    if twin is None:
+        return {}
+    from puma_control import _native  # type: ignore[attr-defined]
+
+    ratios: dict[str, float] = {}
+    for name, controller in controllers.items():
+        make = getattr(controller, "compiled_law", None)
+        spec = make(NATIVE_KIT) if callable(make) and "evaluated" not in name else None
+        if spec is None:
+            continue
+        spec.law.reset(0.0, q, v, force)
+        batches = []
+        for _ in range(repeats):
+            update = _native.law_update_seconds(spec.law, q, v, force, times, calls)
+            batches.append(update / _native.rnea_seconds(twin, q, v, a, calls))
+        ratios[name] = float(np.median(batches))
+    return ratios
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--calls", type=int, default=2000)
@@ -124,6 +155,7 @@ def main() -> None:
         timed[f"{name}.minimal"] = lambda f=law, k=minimal_clock: f(next(k), q, v, force)
     rows.update(interleaved_times(timed, args.calls, args.repeats))
     rnea_median = float(np.median(rows["pinocchio_rnea"]))
+    compiled = compiled_update_ratios(model, controllers, q, v, a, force, times, args.calls, args.repeats)
 
     # Whole closed loop: 1 ms RK4 steps (4 ABA calls each) with computed torque at 1 kHz, with
     # the compiled plant step (where installed) and with the Python one.
@@ -134,7 +166,9 @@ def main() -> None:
         step_times = per_call_times(lambda s=simulator: s.run(1.0, q0=start), 1, max(3, args.repeats // 2)) / 1000.0
         rows[f"simulator.step (rk4 + computed_torque{label})"] = step_times
 
-    print(f"{'what':45s} {'median [us]':>12s} {'p90 [us]':>10s} {'x RNEA':>8s} {'x minimal':>10s}")
+    print(
+        f"{'what':45s} {'median [us]':>12s} {'p90 [us]':>10s} {'x RNEA':>8s} {'x minimal':>10s} {'compiled x RNEA':>16s}"
+    )
     report = {}
     for name, times in rows.items():
         median, p90 = float(np.median(times)), float(np.percentile(times, 90))
@@ -142,9 +176,13 @@ def main() -> None:
         minimal_times = rows.get(name.replace(".update", ".minimal")) if name.endswith(".update") else None
         if minimal_times is not None:
             entry["ratio_to_minimal"] = median / float(np.median(minimal_times))
+        ratio = compiled.get(name.removesuffix(".update")) if name.endswith(".update") else None
+        if ratio is not None:
+            entry["compiled_ratio_to_rnea"] = ratio
         report[name] = entry
         to_minimal = f"{entry['ratio_to_minimal']:10.2f}" if "ratio_to_minimal" in entry else " " * 10
-        print(f"{name:45s} {median * 1e6:12.2f} {p90 * 1e6:10.2f} {median / rnea_median:8.1f} {to_minimal}")
+        to_rnea = f"{ratio:16.2f}" if ratio is not None else ""
+        print(f"{name:45s} {median * 1e6:12.2f} {p90 * 1e6:10.2f} {median / rnea_median:8.1f} {to_minimal} {to_rnea}")
     loop = rows["simulator.step (rk4 + computed_torque)"]
     print(f"simulated seconds per wall second: {1e-3 / float(np.median(loop)):.1f} ({native_status()})")
     print(f"load average at the end: {os.getloadavg()}")
