@@ -258,3 +258,52 @@ def test_sliding_robust_accepts_a_zero_bound_and_rejects_a_negative_one():
     negative = SlidingRobust(model, reference(model.nv), lambda q: np.array([0.0, -1.0, 0.0]), lam=8.0, eta=0.5)
     with pytest.raises(InvalidInputError, match="the bound must return finite values >= 0"):
         negative.reset(0.0, Measurement(0.0, q, v))
+
+
+# ----------------------------------------------------------------------------------------
+# Hybrid force/motion: the force integral and the sensor check
+# ----------------------------------------------------------------------------------------
+
+
+def hybrid(**overrides):
+    from puma_control.controllers import HybridForceMotion
+    from puma_control.report.studies.hybrid_force import FORCE_SELECTION, GAINS, POSITION_SELECTION, ROTATION
+    from puma_control.trajectories import Constant
+
+    model = load_puma("planar")
+    q0 = model.named_configurations["qn"]
+    options = {"position_selection": POSITION_SELECTION, "force_selection": FORCE_SELECTION, "rotation": ROTATION}
+    options.update({**GAINS, **overrides})
+    controller = HybridForceMotion(
+        model, Constant(model.frame_position(q0)), 25.0, force_direction=np.array([1.0, 0.0, 0.0]), **options
+    )
+    return controller, q0
+
+
+@pytest.mark.parametrize("ki", [0.0, 40.0])
+def test_hybrid_force_integral_sums_the_held_error_while_engaged_and_integrating(ki):
+    """The integral grows by dt times the force error held from the previous update, only
+    while engaged and only for a law with an integral gain (else it stays 0 in the telemetry)."""
+    controller, q0 = hybrid(ki=ki)
+    v = np.zeros(3)
+    forces = [np.array([-20.0, 0.0, 0.0]), np.array([-22.0, 0.0, 0.0]), np.array([-24.0, 0.0, 0.0])]
+    controller.reset(0.0, Measurement(0.0, q0, v, contact_force=forces[0]))
+    expected, held, t = np.zeros(3), None, 0.0
+    for force in forces:
+        t += 0.001
+        controller.update(t, Measurement(t, q0, v, contact_force=force))
+        if held is not None and ki:
+            expected = expected + 0.001 * held
+        telemetry = controller.telemetry()
+        assert telemetry["engaged"] == 1.0
+        np.testing.assert_allclose(telemetry["force_integral"], expected, rtol=1e-12, atol=1e-15)
+        held = controller.omega_f @ (telemetry["force_desired"] - force)
+    assert (np.abs(expected).max() > 0.0) == bool(ki)
+
+
+def test_hybrid_force_without_a_sensor_names_itself():
+    from puma_control.errors import InvalidInputError
+
+    controller, q0 = hybrid()
+    with pytest.raises(InvalidInputError, match=r"^HybridForceMotion needs the measured contact force"):
+        controller.update(0.0, Measurement(0.0, q0, np.zeros(3)))
