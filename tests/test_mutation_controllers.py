@@ -307,3 +307,25 @@ def test_hybrid_force_without_a_sensor_names_itself():
     controller, q0 = hybrid()
     with pytest.raises(InvalidInputError, match=r"^HybridForceMotion needs the measured contact force"):
         controller.update(0.0, Measurement(0.0, q0, np.zeros(3)))
+
+
+def test_hybrid_force_engages_at_its_engage_force_and_holds_down_to_its_release_force():
+    """Both thresholds are inclusive ("at least"): values exactly representable, so the edge is the edge."""
+    controller, q0 = hybrid(
+        position_selection=[0.0, 1.0, 1.0],
+        force_selection=[1.0, 0.0, 0.0],
+        rotation=np.eye(3),
+        engage_force=1.0,
+        release_force=0.5,
+    )
+    v = np.zeros(3)
+
+    def engaged_after(t: float, push: float) -> float:
+        controller.update(t, Measurement(t, q0, v, contact_force=np.array([push, 0.0, 0.0])))
+        return controller.telemetry()["engaged"]
+
+    controller.reset(0.0, Measurement(0.0, q0, v, contact_force=np.zeros(3)))
+    assert engaged_after(0.001, 0.75) == 0.0  # below the engage force
+    assert engaged_after(0.002, 1.0) == 1.0  # at it
+    assert engaged_after(0.003, 0.5) == 1.0  # at the release force: still engaged
+    assert engaged_after(0.004, 0.25) == 0.0  # below it

@@ -72,3 +72,23 @@ def test_semi_implicit_euler_updates_v_first_then_q_with_the_new_v():
     v_next = y[2:4] + DT * rate[2:4]
     expected = np.concatenate((y[:2] + DT * v_next, v_next, y[4:] + DT * rate[4:]))
     np.testing.assert_allclose(INTEGRATORS["semi_implicit_euler"](field, t, y, DT, 2), expected, rtol=0, atol=1e-15)
+
+
+def test_joint_friction_opposes_the_motion_with_the_level_of_its_direction():
+    """-b v - c+ max(s, 0) + c- min(s, 0), s = tanh(v / smoothing), c- <= 0: by hand at speeds
+    far above the smoothing (s = +-1), inside it, and at rest."""
+    from puma_control.simulation.plant_effects import JointFriction
+
+    friction = JointFriction(
+        viscous=np.array([0.5, 0.25, 2.0, 1.0]),
+        coulomb_positive=np.array([3.0, 1.5, 0.5, 2.0]),
+        coulomb_negative=np.array([-2.0, -1.0, -0.25, -4.0]),
+        smoothing=0.01,
+    )
+    v = np.array([2.0, -3.0, 0.005, 0.0])
+    s = np.tanh(v / 0.01)
+    expected = np.array(
+        [-0.5 * 2.0 - 3.0, -0.25 * -3.0 + 1.0, -2.0 * 0.005 - 0.5 * s[2], 0.0]
+    )  # v1 > 0: -c+; v2 < 0: c- * (-1) = +1; v3 inside the smoothing; v4 = 0
+    np.testing.assert_allclose(friction.torque(v), expected, rtol=1e-12, atol=1e-15)
+    assert s[0] == 1.0 and s[1] == -1.0 and 0.4 < s[2] < 0.5
