@@ -11,6 +11,7 @@ import pytest
 from puma_control import load_example_robot, load_puma
 from puma_control.controllers import SlidingAdaptive, SlidingRobust
 from puma_control.controllers.base import Measurement
+from puma_control.controllers.compiled_spec import FinalControl
 from puma_control.model.disturbance_bound import EndEffectorForceBound
 from puma_control.simulation import native
 from puma_control.trajectories import MinimumJerk
@@ -47,34 +48,17 @@ def _reference(model):
     return MinimumJerk(middle - 0.3, middle + 0.3, 0.5 * UPDATES * DT)
 
 
-def _robust_law(controller: SlidingRobust):
-    """The compiled twin of a prepared robust controller, built as its compiled law is."""
-    twin = native.native_plant(controller.model)
-    q_d, v_d, a_d = controller._samples.table()
-    phi0 = np.zeros(0) if controller.phi0 is None else controller.phi0
-    law = native._native.SlidingRobustLaw(
-        twin, q_d, v_d, a_d, controller.lam, controller.eta, controller.switching == "sign",
-        controller.bound_at == "desired", controller.dynamics == "matrices", controller._constant_values, phi0,
-        controller.reference.evaluate(0.0).position,
-    )  # fmt: skip
-    bound = controller.bound
-    if bound is not None:
-        bound_twin = twin if bound.model is controller.model else native.native_plant(bound.model)
-        law.set_force_bound(
-            bound_twin, *native.frame_on_joint(bound.model, bound.frame), bound.d_max, bound.axes == "world",
-            controller._share_mass,
-        )  # fmt: skip
-    return law
+class _Kit:
+    """What the compiled loop hands ``compiled_law``: the extension and a model's twin."""
+
+    module = native._native
+
+    @staticmethod
+    def plant(model):
+        return native.native_plant(model)
 
 
-def _adaptive_law(controller: SlidingAdaptive):
-    """The compiled twin of a prepared adaptive controller, built as its compiled law is."""
-    q_d, v_d, a_d = controller._samples.table()
-    columns = [] if controller.base is None else [int(c) for c in controller.base.independent]
-    return native._native.SlidingAdaptiveLaw(
-        native.native_plant(controller.model), q_d, v_d, a_d, controller.k, controller.lam,
-        controller.adaptation_gain, columns, controller.initial_estimate, controller.regressor_method == "two-call",
-    )  # fmt: skip
+KIT = _Kit()
 
 
 def _close(actual, expected, what):
@@ -83,30 +67,50 @@ def _close(actual, expected, what):
     np.testing.assert_allclose(actual, expected, rtol=SAME_NUMBERS, atol=SAME_NUMBERS * scale, err_msg=what)
 
 
-def _assert_same_updates(controller, law, seed, what):
-    """Drive both with one seeded sequence of measurements near the reference."""
-    nv = controller.model.nv
-    times = DT * np.arange(UPDATES)
-    controller.prepare(times)
-    law = law(controller)
+def _split(spec, row):
+    out, start = {}, 0
+    for name, shape in spec.telemetry:
+        size = int(np.prod(shape, dtype=np.int64))
+        out[name] = row[start : start + size].reshape(shape)
+        start += size
+    assert start == row.size == spec.law.telemetry_width
+    return out
+
+
+def _assert_same_updates(make, seed, what):
+    """Drive a Python controller and the compiled law of another one alike with one seeded
+    sequence of measurements near the reference; after ``finish`` the second one is in the
+    first one's state (same telemetry, same next update off the prepared instants)."""
+    python, compiled = make(), make()
+    nv, times = python.model.nv, DT * np.arange(UPDATES)
+    python.prepare(times)
+    compiled.prepare(times)
+    spec = compiled.compiled_law(KIT)
+    assert [name for name, _ in spec.telemetry] == ["q_desired", "q_error", *python._extra_telemetry()]
     rng = np.random.default_rng(seed)
-    reference = controller.reference.sample(times)
-    q0, v0 = reference.position[0] + rng.normal(0.0, 1e-3, nv), rng.normal(0.0, 1e-2, nv)
-    controller.reset(0.0, Measurement(0.0, q0, v0))
-    law.reset(0.0, q0, v0, np.zeros(3))
+    reference = python.reference.sample(times)
+    q, v = reference.position[0] + rng.normal(0.0, 1e-3, nv), rng.normal(0.0, 1e-2, nv)
+    for controller in (python, compiled):
+        controller.reset(0.0, Measurement(0.0, q, v))
+    spec.law.reset(0.0, q, v, np.zeros(3))
     for m, t in enumerate(times):
         q = reference.position[m] + rng.normal(0.0, 1e-3, nv)
         v = reference.velocity[m] + rng.normal(0.0, 1e-2, nv)
-        tau, row = law.update(m, t, q, v, np.zeros(3))
-        expected = controller.update(t, Measurement(t, q, v))
-        _close(tau, expected, f"{what}: tau at {m}")
-        start = 0
-        for key, value in controller.telemetry().items():
-            size = np.size(value)
-            _close(row[start : start + size], np.ravel(value), f"{what}: {key} at {m}")
-            start += size
-        assert start == row.size
-    return law
+        tau, row = spec.law.update(m, t, q, v, np.zeros(3))
+        _close(tau, python.update(t, Measurement(t, q, v)), f"{what}: tau at {m}")
+        telemetry = _split(spec, row)
+        for key, value in python.telemetry().items():
+            _close(telemetry[key], value, f"{what}: {key} at {m}")
+    spec.finish(spec.law, FinalControl(times[-1], Measurement(times[-1], q, v), telemetry))
+    for key, value in python.telemetry().items():
+        _close(compiled.telemetry()[key], value, f"{what}: {key} after finish")
+    for state in ("_phi", "_decay", "_estimate"):  # the boundary layer, the adapted parameters
+        if hasattr(python, state):
+            _close(getattr(compiled, state), getattr(python, state), f"{what}: {state} after finish")
+    assert compiled._t_prev == python._t_prev == times[-1]
+    later = times[-1] + 0.5 * DT
+    _close(compiled.update(later, Measurement(later, q, v)), python.update(later, Measurement(later, q, v)), what)
+    return python, spec.law
 
 
 ROBUST_OPTIONS = {
@@ -137,11 +141,10 @@ def _bound(model, kind):
 def test_compiled_robust_law_equals_the_python_update(name, option):
     model = ROBOTS[name]
     settings, kind = ROBUST_OPTIONS[option]
-    controller = SlidingRobust(model, _reference(model), _bound(model, kind), lam=50.0, eta=1.0, **settings)
-    law = _assert_same_updates(controller, _robust_law, 21, f"{name}, {option}")
-    phi, _, decay_dt, t_prev = law.state()
-    _close(phi, controller._phi, f"{name}, {option}: final phi")
-    assert decay_dt == pytest.approx(DT) and t_prev == (UPDATES - 1) * DT
+    bound, reference = _bound(model, kind), _reference(model)
+    _assert_same_updates(
+        lambda: SlidingRobust(model, reference, bound, lam=50.0, eta=1.0, **settings), 21, f"{name}, {option}"
+    )
 
 
 ADAPTIVE_OPTIONS = {
@@ -168,9 +171,8 @@ def _adaptive_settings(model, settings):
 def test_compiled_adaptive_law_equals_the_python_update(name, option):
     model = ROBOTS[name]
     settings = _adaptive_settings(model, ADAPTIVE_OPTIONS[option])
-    controller = SlidingAdaptive(model, _reference(model), **settings)
-    law = _assert_same_updates(controller, _adaptive_law, 22, f"{name}, {option}")
-    _close(law.estimate, controller.estimate, f"{name}, {option}: final estimate")
+    reference = _reference(model)
+    controller, _ = _assert_same_updates(lambda: SlidingAdaptive(model, reference, **settings), 22, f"{name}, {option}")
     moved = np.abs(controller.estimate - controller.initial_estimate).max()
     assert moved > 1e-3, "the sequence must move the estimate, or it checks nothing of the adaptation"
 
@@ -180,7 +182,7 @@ def test_a_compiled_sliding_law_refuses_an_instant_it_was_not_prepared_for_and_t
     model = ROBOTS["puma 3-DOF planar"]
     controller = SlidingAdaptive(model, _reference(model))
     controller.prepare(DT * np.arange(5))
-    law = _adaptive_law(controller)
+    law = controller.compiled_law(KIT).law
     q, v = np.zeros(model.nv), np.zeros(model.nv)
     law.reset(0.0, q, v, np.zeros(3))
     law.update(1, DT, q, v, np.zeros(3))
@@ -190,3 +192,49 @@ def test_a_compiled_sliding_law_refuses_an_instant_it_was_not_prepared_for_and_t
         law.update(0, 0.0, q, v, np.zeros(3))
     with pytest.raises(ValueError, match="q has"):
         law.update(2, 2 * DT, np.zeros(model.nv + 1), v, np.zeros(3))
+
+
+class _OwnRobust(SlidingRobust):
+    def update(self, t, measurement):
+        return 2.0 * super().update(t, measurement)
+
+
+class _OwnAdaptive(SlidingAdaptive):
+    pass
+
+
+class _OwnBound(EndEffectorForceBound):
+    def __call__(self, q, mass_matrix=None):
+        return 2.0 * super().__call__(q, mass_matrix)
+
+
+@needs_native
+def test_no_compiled_law_where_it_would_not_be_the_python_update():
+    model = ROBOTS["puma 3-DOF planar"]
+    reference = _reference(model)
+    bound = EndEffectorForceBound(model, 200.0)
+    unprepared = {
+        "robust": SlidingRobust(model, reference, bound),
+        "adaptive": SlidingAdaptive(model, reference),
+    }
+    prepared = {
+        "a subclass of the robust law": _OwnRobust(model, reference, bound),
+        "a subclass of the adaptive law": _OwnAdaptive(model, reference),
+        "a bound function of the user's": SlidingRobust(model, reference, lambda q: np.abs(q) + 1.0),
+        "a subclass of the force bound": SlidingRobust(model, reference, _OwnBound(model, 200.0)),
+        "the plain robust law": SlidingRobust(model, reference, bound),
+        "the plain adaptive law": SlidingAdaptive(model, reference),
+    }
+    for controller in prepared.values():
+        controller.prepare(DT * np.arange(10))
+    for what, controller in {**unprepared, **prepared}.items():
+        expected = what.startswith("the plain")
+        assert (controller.compiled_law(KIT) is not None) is expected, what
+
+    class _NoTwins(_Kit):
+        @staticmethod
+        def plant(model):
+            return None
+
+    assert prepared["the plain robust law"].compiled_law(_NoTwins()) is None
+    assert prepared["the plain adaptive law"].compiled_law(_NoTwins()) is None

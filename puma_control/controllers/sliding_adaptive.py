@@ -44,11 +44,12 @@ unchanged.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from puma_control.controllers.base import Measurement, diagonal_of, gain_matrix
+from puma_control.controllers.compiled_spec import CompiledLaw, FinalControl, NativeKit
 from puma_control.controllers.joint_space_base import JointSpaceController
 from puma_control.controllers.slotine_li_regressor import (
     REGRESSOR_METHODS,
@@ -235,6 +236,31 @@ class SlidingAdaptive(JointSpaceController):
 
     def _extra_telemetry(self) -> dict[str, np.ndarray]:
         return {"s": self._s, "parameter_estimate": self._estimate.copy()}
+
+    def compiled_law(self, native: NativeKit) -> CompiledLaw | None:
+        """This law compiled (``native/sliding_laws_adaptive.cpp``), for the simulator's compiled
+        loop (:mod:`puma_control.simulation.compiled_law`); None for a subclass, continuous
+        joints, a model without a compiled twin or a reference not prepared for the run.
+
+        Args:
+            native: The compiled extension and the compiled twin of a model.
+        """
+        twin = native.plant(self.model)
+        if type(self) is not SlidingAdaptive or self._samples is None or self._nq != self._nv or twin is None:
+            return None
+        columns = [] if self._columns is None else [int(column) for column in self._columns]
+        law = native.module.SlidingAdaptiveLaw(
+            twin, *self._samples.table(), self.k, self.lam, self.adaptation_gain, columns, self.initial_estimate,
+            self.regressor_method == "two-call",
+        )  # fmt: skip
+        n, signals = self._nv, ("q_desired", "q_error", "s")
+        telemetry = (*((name, (n,)) for name in signals), ("parameter_estimate", (self.parameter_count,)))
+        return CompiledLaw(law, self.model, telemetry, finish=self._finish_compiled)
+
+    def _finish_compiled(self, law: Any, last: FinalControl) -> None:
+        """The estimate and the telemetry of the last compiled update, as after them in Python."""
+        self._estimate, self._t_prev = law.estimate, law.t_prev
+        self._desired, self._error, self._s = (last.telemetry[name].copy() for name in ("q_desired", "q_error", "s"))
 
     def describe(self) -> dict[str, object]:
         """The gains, the adapted parameter set and the initial estimate, as plain values."""

@@ -43,10 +43,12 @@ model that offers ``without_input_checks`` both use that twin (the update checks
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
 from puma_control.controllers.base import Measurement, gain_matrix
+from puma_control.controllers.compiled_spec import CompiledLaw, FinalControl, NativeKit
 from puma_control.controllers.joint_space_base import JointSpaceController
 from puma_control.errors import GainError, InvalidInputError
 from puma_control.model.configuration import configuration_of
@@ -138,6 +140,7 @@ class SlidingRobust(JointSpaceController):
         self._decay = np.ones(nv)
         self._phi = np.ones(nv)
         self._s = self._k = self._bound_now = np.zeros(nv)
+        self._prepared_start = 0.0
 
     @property
     def state_varying(self) -> bool:
@@ -154,6 +157,17 @@ class SlidingRobust(JointSpaceController):
                 f"the bound must return finite values >= 0 of shape ({self.model.nv},), got {values}; fix the bound function"
             )
         return values
+
+    def prepare(self, times: np.ndarray) -> None:
+        """Sample the reference at the run's control instants (and keep the first, where
+        :meth:`reset` evaluates it for the compiled law).
+
+        Args:
+            times: The control instants, in [s], shape (m,).
+        """
+        super().prepare(times)
+        values = np.asarray(times, dtype=np.float64).reshape(-1)
+        self._prepared_start = float(values[0]) if values.size else 0.0
 
     def reset(self, t0: float, measurement: Measurement) -> None:
         """Restart at ``t0``; φ starts at ``phi0`` or at ``(F(q0) + η) / λ``.
@@ -215,6 +229,42 @@ class SlidingRobust(JointSpaceController):
             "k": self._k,
             "bound": self._bound_now.copy(),
         }
+
+    def compiled_law(self, native: NativeKit) -> CompiledLaw | None:
+        """This law compiled (``native/sliding_laws_robust.cpp``), for the simulator's compiled
+        loop (:mod:`puma_control.simulation.compiled_law`); None for a subclass, a bound
+        other than a constant or an :class:`EndEffectorForceBound` itself, continuous joints,
+        a model without a compiled twin or a reference not prepared for the run.
+
+        Args:
+            native: The compiled extension and the compiled twin of a model.
+        """
+        if type(self) is not SlidingRobust or self._samples is None or self._nq != self._nv:
+            return None
+        bound, twin = self.bound, native.plant(self.model)
+        if twin is None or (bound is not None and not isinstance(bound, EndEffectorForceBound)):
+            return None
+        q_d, v_d, a_d = self._samples.table()
+        law = native.module.SlidingRobustLaw(
+            twin, q_d, v_d, a_d, self.lam, self.eta, self.switching == "sign", self.bound_at == "desired",
+            self.dynamics == "matrices", self._constant_values, np.zeros(0) if self.phi0 is None else self.phi0,
+            self.reference.evaluate(self._prepared_start).position,
+        )  # fmt: skip
+        if bound is not None:
+            bound_twin = twin if bound.model is self.model else native.plant(bound.model)
+            if not bound.compile_into(law, bound_twin, self._share_mass):
+                return None
+        names = ("q_desired", "q_error", "s", "phi", "k", "bound")
+        return CompiledLaw(law, self.model, tuple((name, (self._nv,)) for name in names), finish=self._finish_compiled)
+
+    def _finish_compiled(self, law: Any, last: FinalControl) -> None:
+        """The boundary layer and the telemetry of the last compiled update, as after the same
+        updates in Python."""
+        phi, self._decay, self._decay_dt, self._t_prev = law.state()
+        self._phi = phi
+        telemetry = {name: value.copy() for name, value in last.telemetry.items()}
+        self._desired, self._error, self._s = telemetry["q_desired"], telemetry["q_error"], telemetry["s"]
+        self._k, self._bound_now = telemetry["k"], telemetry["bound"]
 
     def describe(self) -> dict[str, object]:
         """The gains, the bound and the options, as plain values."""

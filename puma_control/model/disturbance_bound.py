@@ -25,6 +25,7 @@ have kinks where an entry changes sign) from the best grid points.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.optimize
@@ -106,6 +107,31 @@ class EndEffectorForceBound:
         """
         row = self.matrix(q)[joint]
         return np.where(row >= 0.0, 1.0, -1.0) * self.d_max
+
+    def compile_into(self, law: Any, twin: Any | None, share_mass: bool) -> bool:
+        """Hand this bound to a compiled sliding robust law (``_native.SlidingRobustLaw``, whose
+        twin of :meth:`__call__` is ``native/sliding_laws_robust.cpp``).
+
+        Args:
+            law: The compiled law.
+            twin: The compiled twin of this bound's model (the law's own twin where the
+                controller's model is this bound's), or None if it has none.
+            share_mass: Whether the law hands its H(q) to the bound (as
+                :class:`~puma_control.controllers.sliding_robust.SlidingRobust` does with
+                ``dynamics="matrices"`` on the bound's own model).
+
+        Returns:
+            False for a subclass (its F may differ), no twin or a model without Pinocchio frames.
+        """
+        pin_model = getattr(self.model, "pinocchio_model", None)
+        if type(self) is not EndEffectorForceBound or twin is None or pin_model is None:
+            return False
+        placed = pin_model.frames[pin_model.getFrameId(self.frame)]
+        law.set_force_bound(
+            twin, int(placed.parentJoint), np.array(placed.placement.rotation), np.array(placed.placement.translation),
+            self.d_max, self.axes == "world", share_mass,
+        )  # fmt: skip
+        return True
 
     def describe(self) -> dict[str, object]:
         return {
