@@ -3,6 +3,8 @@ Python cleanly where the compiled step does not apply or is not installed."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -10,7 +12,7 @@ import pytest
 from puma_control import load_example_robot, load_puma
 from puma_control.controllers import ComputedTorque
 from puma_control.environment import SpringWall
-from puma_control.errors import InvalidInputError, JointLimitError, SimulationDivergedError
+from puma_control.errors import InvalidInputError, JointLimitError, SimulationDivergedError, SimulationFailedError
 from puma_control.simulation import Simulator, native
 from puma_control.simulation.compiled_law import compiled_law
 from puma_control.simulation.integrators import JOINT_STEPPERS
@@ -284,3 +286,36 @@ def test_the_compiled_end_effector_pass_equals_pinocchio(name):
     positions, velocities = model.frame_positions_and_velocities(recorder.q, recorder.v)
     _close(recorder.ee_position, positions, f"{name} ee position")
     _close(recorder.ee_velocity, velocities, f"{name} ee velocity")
+
+
+class _MislabelledComputedTorque(ComputedTorque):
+    """A law whose telemetry list does not match what the compiled law writes, or that says it
+    reads the force sensor."""
+
+    def __init__(self, *args, telemetry=None, needs_force=False, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.listed, self.needs_force = telemetry, needs_force
+
+    def compiled_law(self, native):
+        kind, self.__class__ = self.__class__, ComputedTorque  # the package's law, then relabelled
+        try:
+            spec = ComputedTorque.compiled_law(self, native)
+        finally:
+            self.__class__ = kind
+        return dataclasses.replace(spec, telemetry=self.listed or spec.telemetry, needs_force=self.needs_force)
+
+
+@needs_native
+def test_a_compiled_law_must_list_its_telemetry_and_one_that_needs_the_sensor_needs_an_environment():
+    plant = ROBOTS["puma 3-DOF"]
+    q0 = plant.named_configurations["qn"]
+    reference = MinimumJerk(q0, q0 + 0.2, 0.2)
+    wrong = _MislabelledComputedTorque(plant, reference, telemetry=(("q_desired", (3,)),))
+    with pytest.raises(SimulationFailedError, match="at t = 0 s") as caught:  # before any row
+        Simulator(plant, wrong).run(0.01, q0)
+    assert isinstance(caught.value.__cause__, InvalidInputError) and "telemetry numbers" in str(caught.value)
+    sensing = Simulator(plant, _MislabelledComputedTorque(plant, reference, needs_force=True))
+    sensing.controller.prepare(np.arange(0, 11) * 1e-3)
+    assert compiled_law(sensing) is None  # no environment, no sensor: the Python update runs
+    python, compiled = (Simulator(plant, ComputedTorque(plant, reference), native=False), sensing)
+    _assert_same_runs(python.run(0.01, q0), compiled.run(0.01, q0), "sensing law without sensor")
