@@ -486,3 +486,23 @@ def test_a_saved_result_loads_back_equal(tmp_path):
     assert loaded.metadata == result.metadata and loaded.completed
     for name, array in result.to_dict().items():
         np.testing.assert_array_equal(loaded.to_dict()[name], array)
+
+
+def test_an_uncompressed_result_loads_back_equal_and_is_stored_not_deflated(tmp_path):
+    arrays = valid_arrays()
+    result = SimulationResult(
+        **{k: v for k, v in arrays.items() if "." not in k},
+        telemetry={"s": arrays["telemetry.s"]},
+        metadata={"status": "completed", "dt": 1e-3},
+    )
+    stored = result.save(tmp_path / "stored", compress=False)
+    deflated = result.save(tmp_path / "deflated")
+    with zipfile.ZipFile(stored) as archive:
+        assert {entry.compress_type for entry in archive.infolist()} == {zipfile.ZIP_STORED}
+    with zipfile.ZipFile(deflated) as archive:
+        assert {entry.compress_type for entry in archive.infolist()} == {zipfile.ZIP_DEFLATED}
+    for file in (stored, deflated):
+        loaded = SimulationResult.load(file)
+        assert loaded.metadata == result.metadata
+        for name, array in result.to_dict().items():
+            np.testing.assert_array_equal(loaded.to_dict()[name], array)

@@ -79,6 +79,12 @@ def test_every_study_saved_loadable_results_and_its_duration(reproduction):
         assert len(SimulationResult.load(file)) > 0
     durations = json.loads((out / "durations.json").read_text())
     assert set(durations) == set(study_names()) and min(durations.values()) > 0
+    timings = json.loads((out / "timings.json").read_text())
+    assert set(timings["study_tasks_s"]) == set(study_names())
+    for name, stages in timings["study_tasks_s"].items():
+        assert set(stages) == {"run", "results", "figures"} and min(stages.values()) >= 0
+        assert durations[name] == pytest.approx(sum(stages.values()), abs=2e-3)  # the whole task schedules
+    assert set(timings["main_process_s"]) == {"prepare", "studies", "claims", "report"}
 
 
 @pytest.mark.skipif(not os.environ.get("PUMA_FULL_REPRODUCTION"), reason="set PUMA_FULL_REPRODUCTION=1 (minutes)")

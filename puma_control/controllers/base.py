@@ -57,6 +57,16 @@ class Measurement(NamedTuple):
     contact_force: np.ndarray | None = None
 
 
+class ExactMeasurement(Measurement):
+    """A :class:`Measurement` that the simulator made from its own state, without sensor
+    noise: ``q`` and ``v`` are finite float64 vectors (the run's start is checked, and every
+    step checks the state it makes) held as read-only views of the run's record. A
+    controller may skip its finiteness checks of ``q`` and ``v`` for it (but not the sizes:
+    the controller's model may not be the plant's)."""
+
+    __slots__ = ()
+
+
 @runtime_checkable
 class Controller(Protocol):
     """A discrete-time joint-torque controller."""

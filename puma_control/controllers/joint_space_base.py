@@ -10,14 +10,18 @@ internal states that advance with time, and adds its own signals through
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from puma_control.controllers.base import Measurement, elapsed, joint_reference
+from puma_control.controllers.base import ExactMeasurement, Measurement, elapsed, joint_reference
 from puma_control.controllers.reference_samples import ReferenceSamples, reference_samples
 from puma_control.model.configuration import tracking_error
 from puma_control.model.protocol import RobotModel, without_input_checks
 from puma_control.trajectories import Trajectory, TrajectoryPoint
 from puma_control.validation import as_vector
+
+_FLOAT64 = np.dtype(np.float64)
 
 
 class JointSpaceController:
@@ -40,6 +44,7 @@ class JointSpaceController:
         self.reference = joint_reference(reference, model)
         self._dynamics = without_input_checks(model)  # the update checks q and v once
         self._nq, self._nv = model.nq, model.nv  # read once: the update runs every step
+        self._q_shape, self._v_shape = (model.nq,), (model.nv,)
         self._samples: ReferenceSamples | None = None
         self._t_prev: float | None = None
         self._desired = np.zeros(model.nv)
@@ -67,8 +72,26 @@ class JointSpaceController:
     def _track(self, t: float, measurement: Measurement) -> tuple[np.ndarray, np.ndarray, TrajectoryPoint, np.ndarray]:
         """Checked ``(q, v)``, the reference at ``t`` and the error ``e = q - q_d`` (kept for
         the telemetry)."""
-        q = as_vector(measurement.q, self._nq, "measurement.q")
-        v = as_vector(measurement.v, self._nv, "measurement.v")
+        q, v = measurement.q, measurement.v
+        # The simulator's exact measurement needs only its sizes checked; otherwise one check
+        # of both in the common case (float64 vectors of the right sizes whose squared norms
+        # sum to a finite number: every entry finite, barring an overflow that the full checks
+        # then examine); anything else goes through the full checks.
+        if type(measurement) is ExactMeasurement:
+            exact = q.shape == self._q_shape and v.shape == self._v_shape
+        else:
+            exact = (
+                type(q) is np.ndarray
+                and type(v) is np.ndarray
+                and q.dtype is _FLOAT64
+                and v.dtype is _FLOAT64
+                and q.shape == self._q_shape
+                and v.shape == self._v_shape
+                and math.isfinite(q.dot(q) + v.dot(v))
+            )
+        if not exact:
+            q = as_vector(q, self._nq, "measurement.q")
+            v = as_vector(v, self._nv, "measurement.v")
         desired = self.reference.evaluate(t) if self._samples is None else self._samples.at(t)
         if self._nq == self._nv:
             error = q - desired.position

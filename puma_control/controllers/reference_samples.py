@@ -35,6 +35,7 @@ class ReferenceSamples:
         self._t0 = self._times[0] if self._count else 0.0
         span = self._times[-1] - self._t0 if self._count > 1 else 0.0
         self._period = span / (self._count - 1) if span > 0.0 else 1.0
+        self._next = 0  # the index after the last one looked up: a run asks for them in turn
 
     def table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Positions, velocities and accelerations at the instants, each C-contiguous of shape
@@ -48,12 +49,16 @@ class ReferenceSamples:
         Args:
             t: Time, in [s].
         """
-        offset = (t - self._t0) / self._period + 0.5  # NaN fails both comparisons
-        if 0.0 <= offset < self._count:
+        index = self._next
+        if not (index < self._count and self._times[index] == t):
+            offset = (t - self._t0) / self._period + 0.5  # NaN fails both comparisons
+            if not 0.0 <= offset < self._count:
+                return self.reference.evaluate(t)
             index = int(offset)
-            if self._times[index] == t:
-                return TrajectoryPoint(self._position[index], self._velocity[index], self._acceleration[index])
-        return self.reference.evaluate(t)
+            if self._times[index] != t:
+                return self.reference.evaluate(t)
+        self._next = index + 1
+        return TrajectoryPoint(self._position[index], self._velocity[index], self._acceleration[index])
 
 
 def reference_samples(reference: Trajectory, times: object) -> ReferenceSamples:

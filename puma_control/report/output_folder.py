@@ -23,7 +23,7 @@ MARKER = ".puma-control-reproduction"
 """File that marks a folder as written by ``puma-control reproduce``."""
 LOCK = ".reproduce.lock"
 """Lock file of a reproduction under way."""
-_OWNED = ("report.md", "report.html", "results", "figures", MARKER)
+_OWNED = ("report.md", "report.html", "results", "figures", "timings.json", MARKER)
 
 
 def prepare_output_folder(out_dir: str | Path) -> Path:

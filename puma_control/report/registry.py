@@ -93,20 +93,24 @@ class ScenarioRun:
         """The study's figures, file stem -> ``matplotlib.figure.Figure``."""
         return {} if self.figure_maker is None else self.figure_maker(self.results, self.metrics)
 
-    def save(self, out_dir: str | Path, *, figures: bool = True) -> list[Path]:
+    def save(self, out_dir: str | Path, *, figures: bool = True, compress: bool = True) -> list[Path]:
         """Write the results (``.npz``), the metrics (``metrics.json``) and, if asked, the
         figures (``.png``).
 
         Args:
             out_dir: Output folder (created if missing).
             figures: Also write the figures as PNG.
+            compress: Deflate the results' arrays (see
+                :meth:`~puma_control.simulation.result.SimulationResult.save`).
 
         Returns:
             The paths written.
         """
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
-        written = [result.save(out / f"{self.name}__{label}.npz") for label, result in self.results.items()]
+        written = [
+            result.save(out / f"{self.name}__{label}.npz", compress=compress) for label, result in self.results.items()
+        ]
         metrics_path = out / f"{self.name}__metrics.json"
         record = {"scenario": self.name, "wall_time_s": self.wall_time, "metrics": dict(self.metrics)}
         metrics_path.write_text(json.dumps({**record, "notes": self.notes}, indent=2))

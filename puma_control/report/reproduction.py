@@ -18,7 +18,7 @@ from puma_control.report.output_folder import FolderLock, clear_previous_reprodu
 from puma_control.report.registry import all_claims
 from puma_control.report.report_tables import report_tables
 from puma_control.report.runner import StudyOutcome, check_jobs, run_studies
-from puma_control.report.schedule import longest_first, read_durations, record_durations
+from puma_control.report.schedule import longest_first, read_durations, record_durations, record_timings
 from puma_control.report.studies import studies
 from puma_control.report.writer import REPORT_TITLE, Table, write_html, write_markdown
 
@@ -115,16 +115,19 @@ def reproduce(
         previous = read_durations(out)
         clear_previous_reproduction(out)
         kwargs = {} if report is None else {"report": report}
+        prepared = time.perf_counter()
         run = run_studies(names, out, quick=quick, jobs=jobs, order=longest_first(names, previous), **kwargs)
         outcomes = run.outcomes
-        record_durations(out, {**previous, **{o.name: o.wall_time for o in outcomes if o.error is None}})
+        record_durations(out, {**previous, **{o.name: o.task_time for o in outcomes if o.error is None}})
+        studied = time.perf_counter()
         metrics = Metrics({o.name: o.metrics for o in outcomes if o.error is None and o.metrics is not None})
         claims = evaluate_claims(all_claims(studies(beyond=True)) if beyond else all_claims(), metrics)
         tables = report_tables(metrics)
         if monte_carlo and not run.interrupted:
             table = run_claims_monte_carlo(monte_carlo, out / MONTE_CARLO_FOLDER, jobs=jobs, progress=report is None)
             tables.append(monte_carlo_table(table))
-        wall_time = time.perf_counter() - started
+        evaluated = time.perf_counter()
+        wall_time = evaluated - started
         passed = sum(c.status == "pass" for c in claims)
         preamble = [
             f"puma-control {__version__}, Python {platform.python_version()}, {platform.machine()}; "
@@ -148,6 +151,13 @@ def reproduce(
         }
         markdown = write_markdown(out / "report.md", **common)
         page = write_html(out / "report.html", **common)
+        stages = {
+            "prepare": prepared - started,
+            "studies": run.wall_time,
+            "claims": evaluated - studied,
+            "report": time.perf_counter() - evaluated,
+        }
+        record_timings(out, stages, {o.name: o.stages for o in outcomes if o.error is None})
     return Reproduction(
         outcomes, claims, tables, markdown, page, time.perf_counter() - started, interrupted=run.interrupted
     )

@@ -38,6 +38,9 @@ class StudyOutcome:
         results: Paths of the saved results.
         figures: Figure file stem -> (path, caption).
         error: The error message if the study failed, else None.
+        stages: Wall-clock time of each stage of the study's task, in [s]: ``run`` (the
+            simulations and the metrics), ``results`` (writing the ``.npz`` and metrics
+            files) and ``figures`` (drawing and writing the PNG files).
     """
 
     name: str
@@ -48,6 +51,13 @@ class StudyOutcome:
     results: list[str] = field(default_factory=list)
     figures: dict[str, tuple[str, str]] = field(default_factory=dict)
     error: str | None = None
+    stages: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def task_time(self) -> float:
+        """Wall-clock time of the whole task (run, results and figures), in [s]; NaN for a
+        study that failed."""
+        return sum(self.stages.values()) if self.error is None and self.stages else float("nan")
 
 
 @dataclass
@@ -69,6 +79,9 @@ def run_study(name: str, quick: bool, out_dir: str) -> StudyOutcome:
     """Run one study and save its results into ``out_dir/results`` and its figures into
     ``out_dir/figures``. Safe to call in a worker process.
 
+    The results are written without compression (``SimulationResult.save(compress=False)``):
+    deflating them took more time than most studies' simulations.
+
     Args:
         name: Study name.
         quick: Shortened runs.
@@ -78,6 +91,7 @@ def run_study(name: str, quick: bool, out_dir: str) -> StudyOutcome:
 
     entry = get_study(name)
     outcome = StudyOutcome(name=name, summary=entry.summary)
+    started = time.perf_counter()
     try:
         run = entry.run(quick=quick)
     except Exception as exc:  # a failing study is reported in the table, not a crash
@@ -85,7 +99,9 @@ def run_study(name: str, quick: bool, out_dir: str) -> StudyOutcome:
         return outcome
     out = Path(out_dir)
     outcome.metrics, outcome.notes, outcome.wall_time = run.metrics, run.notes, run.wall_time
-    outcome.results = [str(p) for p in run.save(out / "results", figures=False)]
+    saving = time.perf_counter()
+    outcome.results = [str(p) for p in run.save(out / "results", figures=False, compress=False)]
+    drawing = time.perf_counter()
     figure_dir = out / "figures"
     figure_dir.mkdir(parents=True, exist_ok=True)
     for stem, figure in run.figures().items():
@@ -93,6 +109,8 @@ def run_study(name: str, quick: bool, out_dir: str) -> StudyOutcome:
         figure.savefig(path, dpi=100)
         title = figure.get_suptitle()
         outcome.figures[stem] = (str(path), title or stem)
+    finished = time.perf_counter()
+    outcome.stages = {"run": saving - started, "results": drawing - saving, "figures": finished - drawing}
     return outcome
 
 

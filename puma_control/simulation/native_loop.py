@@ -16,10 +16,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from puma_control.controllers.base import Measurement
+from puma_control.controllers.base import ExactMeasurement, Measurement
 from puma_control.errors import InvalidInputError
 from puma_control.simulation.compiled_law import compiled_law
-from puma_control.simulation.control_step import control_torques
+from puma_control.simulation.control_step import ControlStep
 from puma_control.simulation.native import log_end_effector
 from puma_control.simulation.native_environment import compiled_environment
 from puma_control.simulation.native_law_loop import run_compiled_law, run_python_law_in_environment
@@ -73,31 +73,40 @@ def run_native_loop(
 def _run_python_law(
     simulator: Simulator, native: Any, recorder: Recorder, steps: int, t0: float, progress: Any, clock: list[float]
 ) -> None:
-    """The loop with the controller's ``update`` in Python and the compiled plant step."""
-    n, dt, control_steps = simulator.plant.nv, simulator.dt, simulator.control_steps
+    """The loop with the controller's ``update`` in Python and the compiled plant step.
+
+    A measurement without noise is an :class:`~puma_control.controllers.base.ExactMeasurement`:
+    read-only views of the recorder's row (a row does not change once written, and the
+    controller cannot alter the record through them) instead of copies.
+    """
+    dt, control_steps = simulator.dt, simulator.control_steps
     effects = simulator.effects
     step = native.step
     noise, delay = effects.noise, effects.control_delay
     rng = np.random.default_rng(noise.seed) if noise is not None else None
     delayed: deque[Measurement] = deque(maxlen=delay + 1)
     qs, vs = recorder.q, recorder.v
+    q_rows, v_rows = qs.view(), vs.view()
+    q_rows.flags.writeable = v_rows.flags.writeable = False
+    control = ControlStep(simulator, recorder)
     duration = steps * dt
     report_every = max(1, steps // 100) if progress is not None else steps + 1
-    tau = np.zeros(n)
+    tau = np.zeros(simulator.plant.nv)
     until_control = 0
     for k in range(steps + 1):
         t = t0 + k * dt
         clock[0] = t
         if until_control == 0:
             until_control = control_steps
-            q, v = qs[k], vs[k]
             measurement = (
-                Measurement(t, q.copy(), v.copy()) if noise is None else sensed_measurement(t, q, v, None, noise, rng)
+                ExactMeasurement(t, q_rows[k], v_rows[k])
+                if noise is None
+                else sensed_measurement(t, qs[k], vs[k], None, noise, rng)
             )
             if delay:
                 delayed.append(measurement)
                 measurement = delayed[0]
-            tau = control_torques(simulator, k, t, measurement, recorder)
+            tau = control(k, t, measurement)
         until_control -= 1
         recorder.rows = k + 1
         if progress is not None and (k % report_every == 0 or k == steps):

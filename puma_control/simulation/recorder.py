@@ -70,6 +70,7 @@ class Recorder:
         self.external_wrench = np.zeros((rows, 6))
         self.contact_force = np.zeros((rows, 3))
         self.ee_rows = 0  # leading rows whose end-effector columns are already filled
+        self.command_is_applied = False  # True: tau_command is not written, it equals tau
         self.telemetry: dict[str, np.ndarray] = {}
         self.environment: dict[str, np.ndarray] = {}
 
@@ -80,6 +81,19 @@ class Recorder:
             if column is None:
                 column = table[key] = np.full((capacity, *np.shape(value)), np.nan)
             column[k] = value
+
+    def telemetry_column(self, key: str, value: Any) -> np.ndarray:
+        """The telemetry column ``key``, created (NaN, one row per row of the run, each of
+        ``value``'s shape) if it is new.
+
+        Args:
+            key: The signal's name.
+            value: One sample of the signal (its shape is the column's row shape).
+        """
+        column = self.telemetry.get(key)
+        if column is None:
+            column = self.telemetry[key] = np.full((self.t.shape[0], *np.shape(value)), np.nan)
+        return column
 
     def control(self, k: int, tau: np.ndarray, tau_command: np.ndarray, telemetry: dict) -> None:
         """Row ``k`` is a control instant: the torques and telemetry held until the next one.
@@ -128,7 +142,7 @@ class Recorder:
             q=self.q[:n].copy(),
             v=self.v[:n].copy(),
             tau=self.tau[held],
-            tau_command=self.tau_command[held],
+            tau_command=(self.tau if self.command_is_applied else self.tau_command)[held],
             ee_position=self.ee_position[:n].copy(),
             ee_velocity=self.ee_velocity[:n].copy(),
             external_wrench=self.external_wrench[:n].copy(),

@@ -107,11 +107,13 @@ class SimulationResult:
         out.update({f"environment.{k}": v for k, v in self.environment.items()})
         return out
 
-    def save(self, path: str | Path) -> Path:
-        """Write to a compressed ``.npz`` (arrays plus the metadata as JSON; no pickle).
+    def save(self, path: str | Path, *, compress: bool = True) -> Path:
+        """Write to an ``.npz`` (arrays plus the metadata as JSON; no pickle).
 
         Args:
             path: Output file; ``.npz`` is appended when it has another suffix or none.
+            compress: Deflate the arrays (about half the size; writing then takes some 30
+                times longer). :meth:`load` and ``numpy.load`` read either.
 
         Returns:
             The file written.
@@ -132,7 +134,7 @@ class SimulationResult:
         try:
             out.parent.mkdir(parents=True, exist_ok=True)
             arrays: dict[str, Any] = {"__header__": np.array(header), **self.to_dict()}
-            np.savez_compressed(out, **arrays)
+            (np.savez_compressed if compress else np.savez)(out, **arrays)
         except OSError as exc:
             raise ResultFileError(f"cannot write result {out}: {exc.strerror or exc}; choose another path") from exc
         return out
