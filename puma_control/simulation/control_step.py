@@ -34,7 +34,7 @@ class ControlStep:
     """
 
     def __init__(self, simulator: Simulator, recorder: Recorder) -> None:
-        self._simulator = simulator
+        self.simulator = simulator
         self._controller = simulator.controller
         self._shape = (simulator.plant.nv,)
         self._limit = simulator.effects.torque_limit
@@ -69,7 +69,7 @@ class ControlStep:
             )
         if not math.isfinite(tau_command.dot(tau_command)) and not np.isfinite(tau_command).all():
             raise diverged_error(
-                self._simulator,
+                self.simulator,
                 f"the controller returned a non-finite torque {tau_command} at t = {t:.6g} s",
                 t,
                 self._recorder,
@@ -94,7 +94,8 @@ class ControlStep:
 
 def control_torques(simulator: Simulator, k: int, t: float, measurement: Measurement, recorder: Recorder) -> np.ndarray:
     """Call the controller at row ``k``, record its output and return the applied torque
-    (one :class:`ControlStep` call).
+    (a call of the run's :class:`ControlStep`, made at its first control instant and kept by
+    the recorder).
 
     Args:
         simulator: The simulator (its controller, plant size and torque limit).
@@ -110,4 +111,7 @@ def control_torques(simulator: Simulator, k: int, t: float, measurement: Measure
         InvalidInputError: The controller returned a torque of the wrong shape.
         SimulationDivergedError: The controller returned NaN or inf.
     """
-    return ControlStep(simulator, recorder)(k, t, measurement)
+    step = recorder.control_step
+    if step is None or step.simulator is not simulator:
+        step = recorder.control_step = ControlStep(simulator, recorder)
+    return step(k, t, measurement)

@@ -71,6 +71,7 @@ class Recorder:
         self.contact_force = np.zeros((rows, 3))
         self.ee_rows = 0  # leading rows whose end-effector columns are already filled
         self.command_is_applied = False  # True: tau_command is not written, it equals tau
+        self.control_step: Any = None  # the run's ControlStep (simulation.control_step)
         self.telemetry: dict[str, np.ndarray] = {}
         self.environment: dict[str, np.ndarray] = {}
 
