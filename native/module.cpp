@@ -7,6 +7,7 @@
 #include "law.hpp"
 #include "plant.hpp"
 #include "sliding_laws.hpp"
+#include "task_space_laws.hpp"
 #include "timing.hpp"
 
 PYBIND11_MODULE(_native, module) {
@@ -19,4 +20,5 @@ PYBIND11_MODULE(_native, module) {
   puma_native::bind_environment(module);
   puma_native::bind_closed_loop(module);
   puma_native::bind_computed_torque_law(module);
+  puma_native::bind_task_space_laws(module);
 }

@@ -70,6 +70,7 @@ from puma_control.controllers.task_space_base import (
     force_reference,
     measured_contact_force,
 )
+from puma_control.controllers.task_space_compiled import hybrid_force_law
 from puma_control.errors import InvalidInputError
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory
@@ -156,6 +157,8 @@ class HybridForceMotion(TaskSpaceBase):
     far), ``singular``, ``min_singular_value`` [m/rad].
     """
 
+    _compiled_builder = staticmethod(hybrid_force_law)  # compiled_law(): the law of native/task_space_laws.hpp
+
     def __init__(
         self,
         model: RobotModel,
@@ -240,12 +243,12 @@ class HybridForceMotion(TaskSpaceBase):
             self._engaged = True
             self._engagements += 1
 
-        desired = self.reference.evaluate(t)
+        desired = self._reference_at(t)
         state = self._task_state(measurement.q, measurement.v)
         ts = state.dynamics
         p_error = state.position - desired.position
         u_p = desired.acceleration + self.kd.dot(desired.velocity - state.velocity) - self.kp.dot(p_error)
-        f_desired = self.desired_force(t)
+        f_desired = self._desired_force_at(t)
         f_error = f_desired - force
         if self._engaged:
             u_f = f_desired + self.kf.dot(f_error) - self.kdf.dot(state.velocity)

@@ -29,6 +29,7 @@ import numpy as np
 
 from puma_control.controllers.base import Measurement, gain_matrix
 from puma_control.controllers.task_space_base import TASK_DIM, TaskSpaceBase, as_task_reference
+from puma_control.controllers.task_space_compiled import impedance_law
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory
 
@@ -55,6 +56,8 @@ class TaskSpaceImpedance(TaskSpaceBase):
     ``task_inertia`` Hp [kg] (3, 3), ``singular`` (1.0 if the damped inverse was used),
     ``min_singular_value`` [m/rad].
     """
+
+    _compiled_builder = staticmethod(impedance_law)  # compiled_law(): the law of native/task_space_laws.hpp
 
     def __init__(
         self,
@@ -84,7 +87,7 @@ class TaskSpaceImpedance(TaskSpaceBase):
         """Joint torques ``J^T F``, in [N m], shape (nv,)."""
         state = self._task_state(measurement.q, measurement.v)
         ts = state.dynamics
-        desired = self.reference.evaluate(t)
+        desired = self._reference_at(t)
         error = state.position - desired.position
         force = (
             ts.inertia.dot(desired.acceleration)

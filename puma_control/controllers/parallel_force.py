@@ -44,6 +44,7 @@ from puma_control.controllers.task_space_base import (
     force_reference,
     measured_contact_force,
 )
+from puma_control.controllers.task_space_compiled import parallel_force_law
 from puma_control.model.protocol import RobotModel
 from puma_control.trajectories import Trajectory
 from puma_control.trajectories.profiles import ProfileLike
@@ -79,6 +80,8 @@ class ParallelForceMotion(TaskSpaceBase):
     ``f_d - f`` [N], ``filter_position`` p_f [m], ``filter_velocity`` p_f' [m/s],
     ``filter_acceleration`` p_f'' [m/s^2], ``singular``, ``min_singular_value`` [m/rad].
     """
+
+    _compiled_builder = staticmethod(parallel_force_law)  # compiled_law(): the law of native/task_space_laws.hpp
 
     def __init__(
         self,
@@ -135,6 +138,12 @@ class ParallelForceMotion(TaskSpaceBase):
         self._gamma = exponential[: 2 * n, 2 * n :]
         self._discrete_dt = dt
 
+    def _discretised_for(self, dt: float) -> None:
+        """Discretise for the step ``dt`` [s] unless the held discretisation is for it (round-off
+        aside); the first step always discretises."""
+        if not abs(dt - self._discrete_dt) <= 1e-9 * dt:
+            self._discretise(dt)
+
     def reset(self, t0: float, measurement: Measurement) -> None:
         """Zero the force filter at ``t0`` [s] (``p_r = p_d``); check the force sensor."""
         measured_contact_force(measurement, type(self).__name__)
@@ -146,16 +155,15 @@ class ParallelForceMotion(TaskSpaceBase):
         force = measured_contact_force(measurement, "ParallelForceMotion")
         dt = elapsed(self._t_last, t)
         if dt > 0.0:
-            if not abs(dt - self._discrete_dt) <= 1e-9 * dt:  # a new period (round-off aside), or the first
-                self._discretise(dt)
+            self._discretised_for(dt)
             self._filter = self._phi.dot(self._filter) + self._gamma.dot(self._held_error)
             self._t_last = float(t)
-        f_desired = self.desired_force(t)
+        f_desired = self._desired_force_at(t)
         f_error = f_desired - force
         n = TASK_DIM
         p_f, v_f = self._filter[:n], self._filter[n:]
         a_f = self._ka_inv.dot(f_error) - self._ka_inv_kv.dot(v_f)
-        desired = self.reference.evaluate(t)
+        desired = self._reference_at(t)
         p_r = desired.position + p_f
         v_r = desired.velocity + v_f
         a_r = desired.acceleration + a_f

@@ -21,13 +21,18 @@ task-space controller reports it in its telemetry as ``singular`` (1.0 or 0.0) n
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
 from puma_control.controllers.base import Measurement
+from puma_control.controllers.compiled_spec import CompiledLaw, NativeKit
+from puma_control.controllers.force_samples import ForceSamples
+from puma_control.controllers.reference_samples import ReferenceSamples, reference_samples
 from puma_control.errors import InvalidInputError
 from puma_control.model.protocol import RobotModel, without_input_checks
 from puma_control.model.task_space import TaskSpaceDynamics, task_space_dynamics
+from puma_control.trajectories import Trajectory, TrajectoryPoint
 from puma_control.trajectories.profiles import ProfileLike, as_profile
 from puma_control.validation import as_positive_scalar, as_vector
 
@@ -170,6 +175,54 @@ class TaskSpaceBase:
         self.singular_damping = as_positive_scalar(singular_damping, "singular_damping")
         self._singular = 0.0
         self._sigma_min = np.nan
+        self.reference: Trajectory  # set by the subclass
+        self.desired_force: Callable[[float], np.ndarray] | None = None  # the force controllers set it
+        self._samples: ReferenceSamples | None = None
+        self._forces: ForceSamples | None = None
+        self._prepared_times = np.empty(0)
+
+    def prepare(self, times: np.ndarray) -> None:
+        """Sample the position reference (and the desired force, if any) at the coming run's
+        control instants, in one pass (the simulator calls this before ``reset``; see
+        :mod:`puma_control.controllers.reference_samples`).
+
+        Args:
+            times: The control instants, in [s], shape (m,), increasing.
+
+        Raises:
+            InvalidInputError: ``times`` is not a finite vector of increasing times.
+        """
+        self._samples = reference_samples(self.reference, times)
+        self._prepared_times = np.asarray(times, dtype=np.float64).reshape(-1)
+        if self.desired_force is not None:
+            self._forces = ForceSamples(self.desired_force, self._prepared_times)
+
+    _compiled_builder: Callable[[Any, NativeKit], CompiledLaw | None] | None = None
+    """Builds the class's compiled law (:mod:`~puma_control.controllers.task_space_compiled`)."""
+
+    def compiled_law(self, native: NativeKit) -> CompiledLaw | None:
+        """This controller's law compiled (``native/task_space_laws.hpp``), for the simulator's
+        compiled loop (:mod:`puma_control.simulation.compiled_law`); None for a class without a
+        compiled twin, which includes every subclass of the package's controllers (their
+        update may differ), and where
+        :mod:`~puma_control.controllers.task_space_compiled` says so.
+
+        Args:
+            native: The compiled extension and the compiled twin of a model.
+        """
+        build = type(self).__dict__.get("_compiled_builder")  # the class's own, not inherited
+        return None if build is None else build(self, native)
+
+    def _reference_at(self, t: float) -> TrajectoryPoint:
+        """The position reference at ``t`` [s]: the prepared sample, else evaluated."""
+        return self.reference.evaluate(t) if self._samples is None else self._samples.at(t)
+
+    def _desired_force_at(self, t: float) -> np.ndarray:
+        """``f_d(t)`` [N] (3,): the prepared sample, else the profile's value."""
+        if self._forces is None:
+            assert self.desired_force is not None
+            return self.desired_force(t)
+        return self._forces.at(t)
 
     def _task_state(self, q: np.ndarray, v: np.ndarray) -> TaskState:
         model = self._model
