@@ -17,6 +17,13 @@ SAME_NUMBERS_RTOL = 1e-12
 """Relative tolerance of "the same numbers": round-off only."""
 SAME_NUMBERS_ATOL = 1e-12
 """Absolute floor for entries that are zero or nearly so."""
+TASK_SPACE_RUNS = ("impedance_wall/", "parallel_wall/", "hybrid_wall/")
+"""Runs whose arrays agree with the stored ones to round-off of each array's scale
+(SAME_NUMBERS_ATOL times its largest magnitude; 7e-14 of it is the most seen), not entry by
+entry: their controllers look their reference up in the table that prepare(times) samples in
+one vectorised pass (round-off of the evaluated trajectory, tests/test_reference_samples.py),
+and with the compiled step their laws are the compiled task-space laws, which factorise with
+Eigen where the Python update calls LAPACK (tests/test_native_task_space*.py)."""
 
 
 @pytest.fixture(scope="module", params=["compiled step where it applies", "Python step"])
@@ -32,9 +39,11 @@ def test_every_controller_reproduces_the_stored_runs(today):
     with np.load(GOLDEN_FILE, allow_pickle=False) as stored:
         assert sorted(today) == sorted(stored.files)
         for key in stored.files:
-            np.testing.assert_allclose(
-                today[key], stored[key], rtol=SAME_NUMBERS_RTOL, atol=SAME_NUMBERS_ATOL, err_msg=key
-            )
+            atol = SAME_NUMBERS_ATOL
+            if key.startswith(TASK_SPACE_RUNS) and stored[key].dtype.kind == "f":
+                finite = stored[key][np.isfinite(stored[key])]
+                atol *= max(1.0, float(np.abs(finite).max()) if finite.size else 1.0)
+            np.testing.assert_allclose(today[key], stored[key], rtol=SAME_NUMBERS_RTOL, atol=atol, err_msg=key)
 
 
 def test_computed_torque_run_equals_a_hand_written_rk4_loop():

@@ -27,7 +27,7 @@ from puma_control.controllers.compiled_spec import FinalControl
 from puma_control.robots import load_example_robot
 from puma_control.simulation import native
 from puma_control.trajectories import MinimumJerk
-from puma_control.trajectories.profiles import Ramp, Steps
+from puma_control.trajectories.profiles import Constant, Ramp, Steps
 
 pytestmark = pytest.mark.skipif(not native.native_available(), reason="the compiled extension is not installed")
 
@@ -239,9 +239,22 @@ def test_prepared_samples_give_the_unprepared_python_numbers(kind):
         np.testing.assert_allclose(prepared.update(t, measurement), expected, rtol=0.0, atol=SAME_NUMBERS * scale)
 
 
-def test_the_desired_force_samples_are_the_profile_calls():
+@pytest.mark.parametrize(
+    "desired_force, direction",
+    [
+        (Ramp(0.3, 0.5, 5.0, 20.0), [2.0, 0.0, -1.0]),  # called at each instant
+        (Steps([0.3, 0.4], [12.0, 3.0], initial=1.0), [0.0, 1.0, 1.0]),  # sampled in one pass
+        (Steps([0.3, 0.4], [[1.0, 2.0, 3.0], [0.5, 0.0, -2.0]]), None),
+        (Constant(7.0), [1.0, 0.0, 0.0]),
+        (lambda t: np.array([t, 2.0 * t, -t]), None),
+    ],
+)
+def test_the_desired_force_samples_are_the_profile_calls(desired_force, direction):
     model, q0 = MODELS["puma 3-DOF true"]
-    controller = _controllers(model, q0)["hybrid"]()
+    controller = HybridForceMotion(
+        model, _reference(model, q0), desired_force, force_direction=direction,
+        position_selection=(1.0, 1.0, 0.0), force_selection=(0.0, 0.0, 1.0), kp=500.0, kd=50.0, kf=30.0,
+    )  # fmt: skip
     times = 0.25 + np.arange(300) * PERIOD
     controller.prepare(times)
     for t in times.tolist():

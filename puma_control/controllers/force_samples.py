@@ -5,7 +5,8 @@ The task-space force controllers (:mod:`~puma_control.controllers.parallel_force
 ``prepare(times)``, as their position reference is sampled
 (:mod:`~puma_control.controllers.reference_samples`): the update looks the value up instead of
 calling the profile, and the compiled twin of the law receives the whole table. The values are
-the profile's own calls at those instants, so a lookup returns exactly what a call returns.
+the profile's own calls at those instants (or, for a piecewise-constant profile, its stored
+values looked up in one pass), so a lookup returns exactly what a call returns.
 """
 
 from __future__ import annotations
@@ -13,6 +14,56 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+
+from puma_control.trajectories.profiles import Constant, Step, Steps
+
+EXACT_SAMPLES = (Constant, Steps, Step)
+"""Profile classes whose ``sample(times)`` looks up the same stored values as their calls,
+without arithmetic, so that one vectorised sample replaces the calls exactly; any other
+profile (a ramp, a function, a subclass) is called at each instant."""
+
+
+class DesiredForce:
+    """A desired force ``t -> f_d(t)``, world axes, in [N], (3,): a (3,) profile, or a scalar
+    profile along a fixed direction, ``f_d(t) = f(t) d``.
+
+    Args:
+        profile: ``t -> value``: a number in [N] (with ``axis``) or a (3,) force.
+        axis: The unit direction ``d`` (world axes, (3,)) of a scalar profile; None for a (3,)
+            profile.
+    """
+
+    def __init__(self, profile: Callable[[float], object], axis: np.ndarray | None = None) -> None:
+        self.profile = profile
+        self.axis = axis
+
+    def __call__(self, t: float) -> np.ndarray:
+        """``f_d(t)``, in [N], (3,).
+
+        Args:
+            t: Time, in [s].
+        """
+        if self.axis is None:
+            return np.asarray(self.profile(t), dtype=np.float64)
+        return float(self.profile(t)) * self.axis  # type: ignore[arg-type]
+
+    def table(self, times: list[float]) -> np.ndarray:
+        """``f_d`` at each of ``times`` [s], shape (m, 3): the same numbers as the calls (the
+        direction applied to all values at once; :data:`EXACT_SAMPLES` sampled in one pass).
+
+        Args:
+            times: The instants, in [s].
+        """
+        profile = self.profile
+        if type(profile) in EXACT_SAMPLES:
+            values = np.asarray(profile.sample(times), dtype=np.float64)  # type: ignore[attr-defined]
+        elif self.axis is None:
+            values = np.array([np.asarray(profile(t), dtype=np.float64) for t in times])
+        else:
+            values = np.array([float(profile(t)) for t in times], dtype=np.float64)  # type: ignore[arg-type]
+        if self.axis is None:
+            return values.reshape(-1, 3)
+        return values.reshape(-1)[:, None] * self.axis
 
 
 class ForceSamples:
@@ -28,7 +79,9 @@ class ForceSamples:
     def __init__(self, desired_force: Callable[[float], np.ndarray], times: np.ndarray) -> None:
         self.desired_force = desired_force
         self._times = np.asarray(times, dtype=np.float64).reshape(-1).tolist()
-        self._table = np.array([desired_force(t) for t in self._times], dtype=np.float64).reshape(-1, 3)
+        table = getattr(desired_force, "table", None)
+        values = table(self._times) if callable(table) else [desired_force(t) for t in self._times]
+        self._table = np.ascontiguousarray(values, dtype=np.float64).reshape(-1, 3)
         self._table.flags.writeable = False  # the lookups hand out its rows
         self._count = len(self._times)
         self._t0 = self._times[0] if self._count else 0.0

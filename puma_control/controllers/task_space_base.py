@@ -27,7 +27,7 @@ import numpy as np
 
 from puma_control.controllers.base import Measurement
 from puma_control.controllers.compiled_spec import CompiledLaw, NativeKit
-from puma_control.controllers.force_samples import ForceSamples
+from puma_control.controllers.force_samples import DesiredForce, ForceSamples
 from puma_control.controllers.reference_samples import ReferenceSamples, reference_samples
 from puma_control.errors import InvalidInputError
 from puma_control.model.protocol import RobotModel, without_input_checks
@@ -97,11 +97,10 @@ def force_reference(desired_force: ProfileLike, direction: object = None) -> Cal
         length = float(np.linalg.norm(axis))
         if length < 1e-12:
             raise InvalidInputError(f"direction must be a non-zero vector, got {axis}; give the direction of the force")
-        axis = axis / length
-        return lambda t: float(profile(t)) * axis  # type: ignore[arg-type]
+        return DesiredForce(profile, axis / length)
     if direction is not None:
         raise InvalidInputError("direction= is only for a scalar desired_force; a (3,) force already has one")
-    return lambda t: np.asarray(profile(t), dtype=np.float64)
+    return DesiredForce(profile)
 
 
 def measured_contact_force(measurement: Measurement, controller: str) -> np.ndarray:
