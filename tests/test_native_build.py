@@ -35,11 +35,46 @@ def test_the_switch_skips_the_compile(hook, monkeypatch, tmp_path, capsys):
     assert "PUMA_CONTROL_BUILD_NATIVE=0" in capsys.readouterr().err
 
 
-def test_a_failing_compile_builds_without_the_extension(hook, monkeypatch, tmp_path, capsys):
-    monkeypatch.setattr(hook, "SOURCE", Path("no-such-file.cpp"))
-    monkeypatch.setattr(hook, "_cmeel_include", lambda: tmp_path)  # any folder: the compile fails first
+def _project(root: Path, sources: dict[str, str]) -> Path:
+    """A project folder whose native/ holds ``sources`` (file name -> text)."""
+    (root / "native").mkdir(parents=True)
+    for name, text in sources.items():
+        (root / "native" / name).write_text(text)
+    return root
+
+
+@pytest.fixture()
+def compiler(hook, monkeypatch, tmp_path):
     pytest.importorskip("pybind11")
     if hook._compiler() is None:
         pytest.skip("no C++ compiler here")
-    assert hook.compile_native(ROOT, tmp_path) is None
+    monkeypatch.setattr(hook, "_cmeel_include", lambda: tmp_path)  # these sources need no header
+
+
+def test_a_failing_compile_builds_without_the_extension(hook, compiler, tmp_path, capsys):
+    root = _project(tmp_path / "project", {"good.cpp": "int good() { return 1; }\n", "bad.cpp": "this is not C++\n"})
+    out = tmp_path / "out"
+    out.mkdir()
+    assert hook.compile_native(root, out) is None
+    assert list(out.iterdir()) == []
     assert "did not build; using the Python step" in capsys.readouterr().err
+
+
+def test_the_object_cache_recompiles_only_what_changed(hook, compiler, tmp_path):
+    header = "#pragma once\ninline int shared() { return 2; }\n"
+    root = _project(
+        tmp_path / "project",
+        {"shared.hpp": header, "user.cpp": '#include "shared.hpp"\nint user() { return shared(); }\n',
+         "alone.cpp": "int alone() { return 3; }\n"},
+    )  # fmt: skip
+    out, cache = tmp_path / "out", tmp_path / "cache"
+    out.mkdir()
+    assert hook.compile_native(root, out, cache) is not None
+    first = {path.name for path in cache.glob("*.o")}
+    assert len(first) == 2
+    assert hook.compile_native(root, out, cache) is not None
+    assert {path.name for path in cache.glob("*.o")} == first  # nothing recompiled
+    (root / "native" / "shared.hpp").write_text(header.replace("2", "4"))
+    assert hook.compile_native(root, out, cache) is not None
+    new = {path.name for path in cache.glob("*.o")} - first
+    assert [name.split("-")[0] for name in new] == ["user"]  # the header's user only
