@@ -11,7 +11,11 @@
 
 namespace puma_native {
 
-void joint_torque_regressor(Plant& plant, const ConstRef& q, const ConstRef& v, const ConstRef& a, Matrix& out) {
+// flatten: inline the whole algorithm here (at -O2 the compiler keeps Eigen's small products on
+// the regressor's 6 x 10 blocks as calls, about half the time); inlining does not change the
+// arithmetic (no fused multiply-add, no reassociation), so the numbers stay Pinocchio's.
+__attribute__((flatten)) void joint_torque_regressor(Plant& plant, const ConstRef& q, const ConstRef& v,
+                                                     const ConstRef& a, Matrix& out) {
   Plant::Pinocchio& pin = plant.pinocchio();
   out = pinocchio::computeJointTorqueRegressor(pin.model, *pin.data, q, v, a);
 }
