@@ -107,9 +107,9 @@ def compiled_update_ratios(model, controllers, q, v, a, force, times, calls, rep
         spec = make(NATIVE_KIT) if callable(make) and "evaluated" not in name else None
         if spec is None:
             continue
-        spec.law.reset(0.0, q, v, force)
         batches = []
         for _ in range(repeats):
+            spec.law.reset(0.0, q, v, force)  # each batch starts again at times[0]: a law with a clock needs its reset
             update = _native.law_update_seconds(spec.law, q, v, force, times, calls)
             batches.append(update / _native.rnea_seconds(twin, q, v, a, calls))
         ratios[name] = float(np.median(batches))
