@@ -26,6 +26,7 @@ from puma_control.controllers import HybridForceMotion, Measurement, ParallelFor
 from puma_control.controllers.compiled_spec import FinalControl
 from puma_control.robots import load_example_robot
 from puma_control.simulation import native
+from puma_control.simulation.compiled_law import NATIVE_KIT
 from puma_control.trajectories import MinimumJerk
 from puma_control.trajectories.profiles import Constant, Ramp, Steps
 
@@ -47,16 +48,6 @@ below the default threshold of 1e-2, so the inverse is damped."""
 SWEEP = np.array([0.0, 0.0, 0.13])
 """How far the near-singular sequence bends the elbow, in [rad]: sigma_min rises through the
 threshold, so the law leaves the damped inverse."""
-
-
-class Kit:
-    """The extension and compiled twins, as the simulator hands them to compiled_law."""
-
-    module = native._native
-
-    @staticmethod
-    def plant(model):
-        return native.native_plant(model)
 
 
 def _models():
@@ -135,7 +126,7 @@ def _run_both(model, q0, kind, seed):
     times, qs, vs, forces = _sequence(model, q0, seed, 30.0)
     for controller in (python, compiled):
         controller.prepare(times)
-    spec = compiled.compiled_law(Kit)
+    spec = compiled.compiled_law(NATIVE_KIT)
     assert spec is not None and spec.law.telemetry_width == spec.telemetry_width
     start = Measurement(times[0], qs[0], vs[0], forces[0])
     python.reset(times[0], start)
@@ -195,16 +186,18 @@ def test_no_compiled_law_where_it_would_not_give_the_python_numbers(kind):
     make = _controllers(model, q0)[kind]
     times = np.arange(50) * PERIOD
     unprepared = make()
-    assert unprepared.compiled_law(Kit) is None  # nothing sampled for the run
+    assert unprepared.compiled_law(NATIVE_KIT) is None  # nothing sampled for the run
 
     controller = make()
     subclass = type("Adjusted", (type(controller),), {})  # its update may differ
     controller.__class__ = subclass
     controller.prepare(times)
-    assert controller.compiled_law(Kit) is None
+    assert controller.compiled_law(NATIVE_KIT) is None
 
     class NoTwin:  # a kit whose model has no compiled twin
         module = native._native
+
+        frame = staticmethod(NATIVE_KIT.frame)
 
         @staticmethod
         def plant(model):
@@ -213,14 +206,14 @@ def test_no_compiled_law_where_it_would_not_give_the_python_numbers(kind):
     controller = make()
     controller.prepare(times)
     assert controller.compiled_law(NoTwin) is None
-    assert controller.compiled_law(Kit) is not None
+    assert controller.compiled_law(NATIVE_KIT) is not None
 
 
 def test_no_parallel_law_for_instants_whose_spacing_changes():
     model, q0 = MODELS["puma 3-DOF true"]
     controller = _controllers(model, q0)["parallel"]()
     controller.prepare(np.concatenate((np.arange(10) * PERIOD, 10 * PERIOD + np.arange(10) * 2 * PERIOD)))
-    assert controller.compiled_law(Kit) is None
+    assert controller.compiled_law(NATIVE_KIT) is None
 
 
 @pytest.mark.parametrize("kind", ["impedance", "parallel", "hybrid"])
@@ -269,7 +262,7 @@ def test_the_law_refuses_an_instant_it_was_not_prepared_for_and_going_back(kind)
     controller = _controllers(model, q0)[kind]()
     times = np.arange(5) * PERIOD
     controller.prepare(times)
-    law = controller.compiled_law(Kit).law
+    law = controller.compiled_law(NATIVE_KIT).law
     q, v, force = q0, np.zeros(3), np.zeros(3)
     law.reset(0.0, q, v, force)
     with pytest.raises(IndexError, match="not one of the 5 prepared instants"):

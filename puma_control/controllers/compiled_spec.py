@@ -33,6 +33,17 @@ class NativeKit(Protocol):
         """
         ...
 
+    def frame(self, model: RobotModel, frame: str) -> tuple[int, np.ndarray, np.ndarray] | None:
+        """Where ``frame`` of ``model`` sits, as a compiled law takes it: the joint it is fixed
+        to and its placement in that joint's frame (rotation (3, 3), translation (3,) [m]);
+        None for a model without a compiled twin.
+
+        Args:
+            model: The controller's own model.
+            frame: The frame's name.
+        """
+        ...
+
 
 class FinalControl(NamedTuple):
     """The last control instant of a compiled run, for ``CompiledLaw.finish``."""

@@ -26,27 +26,9 @@ import numpy as np
 
 from puma_control.controllers.compiled_spec import CompiledLaw, FinalControl, NativeKit
 from puma_control.controllers.task_space_base import TASK_DIM, TaskSpaceBase
-from puma_control.model.protocol import RobotModel
 
 VECTOR = (TASK_DIM,)
 """Shape of a task-space signal (world axes) in a compiled law's telemetry list."""
-
-
-def frame_on_joint(model: RobotModel, frame: str) -> tuple[int, np.ndarray, np.ndarray] | None:
-    """Where ``frame`` sits on a Pinocchio-backed model, as a compiled law takes it: the joint
-    it is fixed to, its rotation (3, 3) and translation (3,) [m] in that joint's frame (what
-    :func:`puma_control.simulation.native.frame_on_joint` gives); None for a model without a
-    ``pinocchio_model``.
-
-    Args:
-        model: The controller's model.
-        frame: The frame's name (a frame of ``model``).
-    """
-    pin_model = getattr(model, "pinocchio_model", None)
-    if pin_model is None:
-        return None
-    placed = pin_model.frames[pin_model.getFrameId(frame)]
-    return int(placed.parentJoint), np.array(placed.placement.rotation), np.array(placed.placement.translation)
 
 
 def _leading_arguments(controller: Any, native: NativeKit) -> tuple | None:
@@ -56,7 +38,7 @@ def _leading_arguments(controller: Any, native: NativeKit) -> tuple | None:
     None without a prepared reference (and force) or a compiled twin."""
     if controller._samples is None or (controller.desired_force is not None and controller._forces is None):
         return None
-    frame = frame_on_joint(controller.model, controller.frame)
+    frame = native.frame(controller.model, controller.frame)
     twin = native.plant(controller.model) if frame is not None else None
     if frame is None or twin is None:
         return None

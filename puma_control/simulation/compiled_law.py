@@ -58,6 +58,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 from puma_control.controllers.compiled_spec import CompiledLaw
 from puma_control.errors import InvalidInputError
 from puma_control.model.protocol import RobotModel
@@ -83,6 +85,16 @@ class _Kit:
             model: A robot model.
         """
         return native.native_plant(model)
+
+    def frame(self, model: RobotModel, frame: str) -> tuple[int, np.ndarray, np.ndarray] | None:
+        """Joint and placement of ``frame`` (:func:`~puma_control.simulation.native.frame_on_joint`),
+        or None for a model that is not Pinocchio-backed.
+
+        Args:
+            model: A robot model.
+            frame: The frame's name.
+        """
+        return native.frame_on_joint(model, frame) if hasattr(model, "pinocchio_model") else None
 
 
 NATIVE_KIT = _Kit()
