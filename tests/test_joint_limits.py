@@ -102,3 +102,18 @@ def test_start_outside_the_limits_is_an_error_unless_allowed(puma):
     assert Simulator(puma, Passive(), joint_limits=None).run(0.01, q0=[10.0, 0.0, 0.0]).metadata["joint_limits"] is None
     with pytest.raises(InvalidInputError, match="joint-limit mode"):
         JointLimits(puma, "ignore")
+
+
+def test_many_rows_at_once_record_what_row_by_row_checks_record(puma):
+    """check_rows (a compiled run's warn mode) keeps the same first excursions and largest
+    excesses as check on each row in turn, on seeded rows that cross both limits."""
+    rng = np.random.default_rng(21)
+    qs = rng.uniform(-4.0, 4.0, (200, puma.nq))
+    times = 0.001 * np.arange(1, 201)
+    one, many = JointLimits(puma, "warn"), JointLimits(puma, "warn")
+    for t, q in zip(times, qs, strict=True):
+        one.check(float(t), q)
+    many.check_rows(times[:120], qs[:120])  # in two chunks, as the compiled loop hands them
+    many.check_rows(times[120:], qs[120:])
+    assert many.summary() == one.summary()
+    assert one.summary()["violations"]  # the rows do leave the limits

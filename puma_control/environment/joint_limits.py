@@ -191,6 +191,24 @@ class JointLimits:
             for i in hit
         )
 
+    def check_rows(self, times: np.ndarray, qs: np.ndarray) -> None:
+        """Record the joints past their limits at many steps at once: what :meth:`check` of
+        each row in turn records, without its messages (the ``"warn"`` mode of a compiled run).
+
+        Args:
+            times: Time of each row, in [s], shape (N,).
+            qs: Joint positions of each row, shape (N, nq).
+        """
+        values = qs[:, self._q_index]
+        excess = np.maximum(values - self.upper, 0.0) + np.minimum(values - self.lower, 0.0)
+        rows, joints = np.nonzero(excess)
+        if not len(rows):
+            return
+        np.maximum(self._largest, np.abs(excess).max(axis=0), out=self._largest)
+        for i in np.unique(joints):  # nonzero lists rows in order: the first hit of joint i
+            row = int(rows[np.argmax(joints == i)])
+            self._first.setdefault(int(i), (float(times[row]), float(values[row, i]), float(excess[row, i])))
+
     def torque(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """End-stop torques of ``"spring"`` mode (zero in the others), in [N m] or [N], (nv,).
 

@@ -58,9 +58,10 @@ def _record_outside(
     each new row does, at its time ``t + dt``."""
     if outside is None or simulator.joint_limits is None:
         return
-    dt = simulator.dt
-    for row in np.flatnonzero(outside[begin : end + 1]) + begin:
-        simulator.joint_limits.check((t0 + (int(row) - 1) * dt) + dt, recorder.q[row])
+    rows = np.flatnonzero(outside[begin : end + 1]) + begin
+    if len(rows):
+        times = (t0 + (rows - 1) * simulator.dt) + simulator.dt
+        simulator.joint_limits.check_rows(times, recorder.q[rows])
 
 
 def _check(simulator: Simulator, status: int, row: int, t0: float, recorder: Recorder) -> None:
