@@ -19,7 +19,16 @@ DESIRED_STYLE: dict[str, Any] = {"color": "tab:green", "linestyle": "--", "linew
 """Desired signals are green dashed throughout, as in the source report."""
 
 
-def stacked_axes(count: int, height: float = 2.2, width: float = 8.0, sharex: bool = True):
+PANEL_MARGINS = {"left": 1.0, "right": 0.25, "bottom": 0.6, "top": 0.55, "gap": 0.25}
+"""Fixed margins of stacked panels, in [inch]: room for tick labels of up to about 8
+characters and the y label (left), the time label (bottom), the title (top) and between
+panels (gap; inner panels share the time axis, so they have no x tick labels). Fixed margins
+instead of the constrained layout: the layout solver took about half of a figure's drawing."""
+
+
+def stacked_axes(
+    count: int, height: float = 2.2, width: float = 8.0, sharex: bool = True, *, legend_outside: bool = False
+):
     """A figure with ``count`` panels stacked vertically.
 
     Args:
@@ -27,11 +36,25 @@ def stacked_axes(count: int, height: float = 2.2, width: float = 8.0, sharex: bo
         height: Height per panel, in [inch].
         width: Figure width, in [inch].
         sharex: Share the x (time) axis.
+        legend_outside: Legends will sit outside the panels (right of them): the margins are
+            then left to the constrained layout, which makes room for them.
 
     Returns:
         ``(figure, axes)``.
     """
-    figure = Figure(figsize=(width, height * count + 0.6), layout="constrained")
+    total = height * count + 0.6
+    if legend_outside:
+        figure = Figure(figsize=(width, total), layout="constrained")
+    else:
+        m = PANEL_MARGINS
+        figure = Figure(figsize=(width, total))
+        figure.subplots_adjust(
+            left=m["left"] / width,
+            right=1.0 - m["right"] / width,
+            bottom=m["bottom"] / total,
+            top=1.0 - m["top"] / total,
+            hspace=m["gap"] * count / max(total - m["bottom"] - m["top"] - m["gap"] * (count - 1), 1e-3),
+        )
     axes = figure.subplots(count, 1, sharex=sharex, squeeze=False)[:, 0]
     return figure, axes
 

@@ -81,7 +81,7 @@ def parameter_estimate_figure(
     if names is None:
         names = [f"{PARAMETER_NAMES[i % 10]} (body {i // 10 + 1})" for i in range(count)]
     panels = int(np.ceil(count / per_panel))
-    figure, axes = stacked_axes(panels, height=2.6)
+    figure, axes = stacked_axes(panels, height=2.6, legend_outside=True)
     colours = [f"C{i}" for i in range(10)]
     for panel, axis in enumerate(axes):
         for offset, index in enumerate(range(panel * per_panel, min(count, (panel + 1) * per_panel))):

@@ -1,0 +1,39 @@
+"""Stacked panels use fixed margins instead of the constrained layout: nothing they draw may
+fall outside the figure (clipped), even with wide tick labels, and legends placed outside the
+panels still get the constrained layout that makes room for them."""
+
+import numpy as np
+import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+from puma_control.analysis.figures import time_series_figure
+from puma_control.analysis.sliding_figures import parameter_estimate_figure
+
+INSIDE_TOLERANCE = 0.5
+"""Slack of the figure's extent check, in [pixel] (rounding of text extents)."""
+
+
+def _drawn_extent_inside(figure) -> bool:
+    canvas = FigureCanvasAgg(figure)
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    drawn = figure.get_tightbbox(renderer)  # in [inch]
+    width, height = figure.get_size_inches()
+    slack = INSIDE_TOLERANCE / figure.dpi
+    return drawn.x0 >= -slack and drawn.y0 >= -slack and drawn.x1 <= width + slack and drawn.y1 <= height + slack
+
+
+@pytest.mark.parametrize("scale", [1e-3, 1.0, 1.5e5])
+def test_stacked_panels_fit_in_the_figure(scale):
+    t = np.linspace(0.0, 10.0, 2001)
+    panels = [(f"signal {k} [unit]", {"a": -scale * np.sin(t + k), "b": scale * np.cos(t)}) for k in range(3)]
+    figure = time_series_figure(t, panels, "A title as long as the report's longest figure title here")
+    assert figure.get_layout_engine() is None
+    assert _drawn_extent_inside(figure)
+
+
+def test_outside_legends_keep_the_constrained_layout():
+    t = np.linspace(0.0, 1.0, 101)
+    figure = parameter_estimate_figure(t, np.outer(t, np.arange(1.0, 11.0)), "estimates")
+    assert figure.get_layout_engine() is not None
+    assert _drawn_extent_inside(figure)
