@@ -7,6 +7,7 @@ import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 from puma_control.analysis.figures import time_series_figure
+from puma_control.analysis.force_figures import stability_sweep_figure, step_comparison_figure
 from puma_control.analysis.sliding_figures import parameter_estimate_figure
 
 INSIDE_TOLERANCE = 0.5
@@ -37,3 +38,15 @@ def test_outside_legends_keep_the_constrained_layout():
     figure = parameter_estimate_figure(t, np.outer(t, np.arange(1.0, 11.0)), "estimates")
     assert figure.get_layout_engine() is not None
     assert _drawn_extent_inside(figure)
+
+
+def test_single_panel_figures_fit_in_the_figure():
+    gains = np.geomspace(4e3, 4e4, 9)
+    sweep = stability_sweep_figure(
+        {"run": (gains, np.geomspace(1e-6, 20.0, 9), gains < 2e4)}, "sweep", thresholds={"run": 2.079e4}
+    )
+    t = np.linspace(0.0, 5.0, 501)
+    step = step_comparison_figure({"a": (t, 2e5 * (1 - np.exp(-t)))}, "step", final=2e5)
+    for figure in (sweep, step):
+        assert figure.get_layout_engine() is None
+        assert _drawn_extent_inside(figure)

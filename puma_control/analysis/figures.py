@@ -46,17 +46,31 @@ def stacked_axes(
     if legend_outside:
         figure = Figure(figsize=(width, total), layout="constrained")
     else:
-        m = PANEL_MARGINS
-        figure = Figure(figsize=(width, total))
-        figure.subplots_adjust(
-            left=m["left"] / width,
-            right=1.0 - m["right"] / width,
-            bottom=m["bottom"] / total,
-            top=1.0 - m["top"] / total,
-            hspace=m["gap"] * count / max(total - m["bottom"] - m["top"] - m["gap"] * (count - 1), 1e-3),
-        )
+        figure = fixed_margin_figure(width, total, count)
     axes = figure.subplots(count, 1, sharex=sharex, squeeze=False)[:, 0]
     return figure, axes
+
+
+def fixed_margin_figure(width: float, height: float, count: int = 1) -> Figure:
+    """A figure whose ``count`` stacked panels (made next by ``figure.subplots(count, 1)``)
+    get the :data:`PANEL_MARGINS`, for panels whose legends sit inside them.
+
+    Args:
+        width: Figure width, in [inch].
+        height: Figure height, in [inch].
+        count: Number of panels stacked vertically.
+    """
+    m = PANEL_MARGINS
+    figure = Figure(figsize=(width, height))
+    panels_height = max(height - m["bottom"] - m["top"] - m["gap"] * (count - 1), 1e-3)
+    figure.subplots_adjust(
+        left=m["left"] / width,
+        right=1.0 - m["right"] / width,
+        bottom=m["bottom"] / height,
+        top=1.0 - m["top"] / height,
+        hspace=m["gap"] * count / panels_height,
+    )
+    return figure
 
 
 def finish_panels(figure: Figure, axes: Sequence[Any], ylabels: Sequence[str], title: str) -> Figure:

@@ -15,7 +15,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from puma_control.analysis.figures import DESIRED_STYLE, time_series_figure
+from puma_control.analysis.figures import DESIRED_STYLE, fixed_margin_figure, time_series_figure
 from puma_control.model.protocol import RobotModel
 from puma_control.simulation.result import SimulationResult
 
@@ -98,7 +98,7 @@ def step_comparison_figure(
         final: The static value, drawn dashed.
         ylabel: y-axis label.
     """
-    figure = Figure(figsize=(8.0, 4.2), layout="constrained")
+    figure = fixed_margin_figure(8.0, 4.2)
     axis = figure.add_subplot()
     for label, (t, y) in responses.items():
         axis.plot(t, y, label=label)
@@ -234,7 +234,7 @@ def stability_sweep_figure(
 
 
 def _single(title: str, *, xlabel: str = "time [s]"):
-    figure = Figure(figsize=(8.0, 4.2), layout="constrained")
+    figure = fixed_margin_figure(8.0, 4.2)
     axis = figure.add_subplot()
     axis.set_xlabel(xlabel)
     axis.grid(alpha=0.3)
