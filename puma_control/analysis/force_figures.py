@@ -44,7 +44,7 @@ def arm_poses_figure(
             vertical line.
         frames: Frames joined in order to draw the arm.
     """
-    figure = Figure(figsize=(6.5, 5.5), layout="constrained")
+    figure = fixed_margin_figure(6.5, 5.5)
     axis = figure.add_subplot()
     for index, (label, q) in enumerate(configurations.items()):
         points = np.array([model.frame_position(np.asarray(q, dtype=np.float64), name) for name in frames])
