@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <stdexcept>
-#include <string>
 
 #include "task_space_laws.hpp"
 
@@ -16,9 +15,8 @@ HybridForceLaw::HybridForceLaw(Plant& plant, py::ssize_t frame_joint, const Arra
                                const Array& omega_p, const Array& omega_f, const Array& kp, const Array& kd,
                                const Array& kf, const Array& kdf, const Array& ki, bool integrating,
                                double engage_force, double release_force)
-    : TaskSpaceLaw(plant, frame_joint, frame_rotation, frame_translation, singular_threshold, singular_damping, p_d,
-                   v_d, a_d),
-      f_d_(row_table(f_d, "f_d")),
+    : ForceLaw(plant, frame_joint, frame_rotation, frame_translation, singular_threshold, singular_damping, p_d, v_d,
+               a_d, f_d),
       omega_p_(matrix3(omega_p, "omega_p")),
       omega_f_(matrix3(omega_f, "omega_f")),
       kp_(matrix3(kp, "kp")),
@@ -29,30 +27,21 @@ HybridForceLaw::HybridForceLaw(Plant& plant, py::ssize_t frame_joint, const Arra
       integrating_(integrating),
       engage_force_(engage_force),
       release_force_(release_force) {
-  if (f_d_.rows() != p_d_.rows()) throw std::invalid_argument("f_d must have one row per control instant");
   if (!(release_force < engage_force)) throw std::invalid_argument("release_force must be below engage_force");
   reset(0.0, Vector::Zero(nv()), Vector::Zero(nv()), Eigen::Vector3d::Zero());
 }
 
 void HybridForceLaw::reset(double t0, const ConstRef&, const ConstRef&, const Eigen::Vector3d& force) {
-  finite_force(force);
-    t_last_ = t0;
+  reset_force_law(t0, force);
   engaged_ = false;
   engagements_ = 0;
   integral_.setZero();
-  held_error_.setZero();
   command_.setZero();
-  for (Eigen::Vector3d* telemetry : {&p_desired_, &p_error_, &f_desired_, &f_measured_, &f_error_}) {
-    telemetry->setConstant(not_a_number);
-  }
 }
 
 void HybridForceLaw::update(py::ssize_t m, double t, const ConstRef& q, const ConstRef& v,
-                            const Eigen::Vector3d& measured, Eigen::Ref<Vector> tau, double* telemetry) {
-  check_instant(m);
-  const Eigen::Vector3d& force = finite_force(measured);
-  const double dt = t - t_last_;
-  if (dt < 0.0) throw std::invalid_argument("update at t = " + std::to_string(t) + " s is before the previous one");
+                            const Eigen::Vector3d& force, Eigen::Ref<Vector> tau, double* telemetry) {
+  const double dt = begin_update(m, t, force);
   if (engaged_ && integrating_ && dt > 0.0) {
     const Eigen::Vector3d increment = dt * held_error_;
     integral_ = integral_ + increment;
@@ -96,8 +85,7 @@ void HybridForceLaw::update(py::ssize_t m, double t, const ConstRef& q, const Co
   }
   joint_torque(task_force, tau);
 
-  p_desired_ = p_d, p_error_ = p_error;
-  f_desired_ = f_desired, f_measured_ = force, f_error_ = f_error;
+  log_force_law(p_d, p_error, f_desired, force, f_error);
   double* out = put3(put3(put3(telemetry, p_desired_), p_error_), f_desired_);
   out = put3(put3(put3(put3(out, f_measured_), f_error_), command_), integral_);
   out[0] = engaged_ ? 1.0 : 0.0;
@@ -108,19 +96,11 @@ void HybridForceLaw::update(py::ssize_t m, double t, const ConstRef& q, const Co
 
 py::dict HybridForceLaw::state() const {
   py::dict out;
-  out["t_last"] = t_last_;
+  write_force_state(out);
   out["engaged"] = engaged_;
   out["engagements"] = engagements_;
   out["integral"] = array3(integral_);
-  out["held_error"] = array3(held_error_);
   out["command"] = array3(command_);
-  out["p_desired"] = array3(p_desired_);
-  out["p_error"] = array3(p_error_);
-  out["force_desired"] = array3(f_desired_);
-  out["force_measured"] = array3(f_measured_);
-  out["force_error"] = array3(f_error_);
-  out["singular"] = singular_;
-  out["min_singular_value"] = sigma_min_;
   return out;
 }
 

@@ -18,9 +18,8 @@ ParallelForceLaw::ParallelForceLaw(Plant& plant, py::ssize_t frame_joint, const 
                                    const Array& f_d, const Array& hm_inv_d, const Array& hm_inv_k,
                                    const Array& ka_inv, const Array& ka_inv_kv, const Array& phi,
                                    const Array& gamma, double discrete_dt)
-    : TaskSpaceLaw(plant, frame_joint, frame_rotation, frame_translation, singular_threshold, singular_damping, p_d,
-                   v_d, a_d),
-      f_d_(row_table(f_d, "f_d")),
+    : ForceLaw(plant, frame_joint, frame_rotation, frame_translation, singular_threshold, singular_damping, p_d, v_d,
+               a_d, f_d),
       hm_inv_d_(matrix3(hm_inv_d, "hm_inv_d")),
       hm_inv_k_(matrix3(hm_inv_k, "hm_inv_k")),
       ka_inv_(matrix3(ka_inv, "ka_inv")),
@@ -28,27 +27,19 @@ ParallelForceLaw::ParallelForceLaw(Plant& plant, py::ssize_t frame_joint, const 
       phi_(Eigen::Map<const Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(checked(phi, 36, "phi"))),
       gamma_(Eigen::Map<const Eigen::Matrix<double, 6, 3, Eigen::RowMajor>>(checked(gamma, 18, "gamma"))),
       discrete_dt_(discrete_dt) {
-  if (f_d_.rows() != p_d_.rows()) throw std::invalid_argument("f_d must have one row per control instant");
   reset(0.0, Vector::Zero(nv()), Vector::Zero(nv()), Eigen::Vector3d::Zero());
 }
 
 void ParallelForceLaw::reset(double t0, const ConstRef&, const ConstRef&, const Eigen::Vector3d& force) {
-  finite_force(force);
-    t_last_ = t0;
+  reset_force_law(t0, force);
   filter_.setZero();
   filter_acceleration_.setZero();
-  held_error_.setZero();
-  for (Eigen::Vector3d* telemetry : {&p_desired_, &p_reference_, &p_error_, &f_desired_, &f_measured_, &f_error_}) {
-    telemetry->setConstant(not_a_number);
-  }
+  p_reference_.setConstant(not_a_number);
 }
 
 void ParallelForceLaw::update(py::ssize_t m, double t, const ConstRef& q, const ConstRef& v,
-                              const Eigen::Vector3d& measured, Eigen::Ref<Vector> tau, double* telemetry) {
-  check_instant(m);
-  const Eigen::Vector3d& force = finite_force(measured);
-  const double dt = t - t_last_;
-  if (dt < 0.0) throw std::invalid_argument("update at t = " + std::to_string(t) + " s is before the previous one");
+                              const Eigen::Vector3d& force, Eigen::Ref<Vector> tau, double* telemetry) {
+  const double dt = begin_update(m, t, force);
   if (dt > 0.0) {
     if (!(std::abs(dt - discrete_dt_) <= 1e-9 * dt)) {
       throw std::invalid_argument("the compiled parallel law advances its filter by the control period " +
@@ -79,8 +70,8 @@ void ParallelForceLaw::update(py::ssize_t m, double t, const ConstRef& q, const 
 
   held_error_ = f_error;
   filter_acceleration_ = a_f;
-  p_desired_ = p_d, p_reference_ = p_r, p_error_ = p_error;
-  f_desired_ = f_desired, f_measured_ = force, f_error_ = f_error;
+  log_force_law(p_d, p_error, f_desired, force, f_error);
+  p_reference_ = p_r;
   double* out = put3(put3(put3(telemetry, p_desired_), p_reference_), p_error_);
   out = put3(put3(put3(out, f_desired_), f_measured_), f_error_);
   out = put3(put3(put3(out, p_f), v_f), a_f);
@@ -90,18 +81,10 @@ void ParallelForceLaw::update(py::ssize_t m, double t, const ConstRef& q, const 
 
 py::dict ParallelForceLaw::state() const {
   py::dict out;
-  out["t_last"] = t_last_;
+  write_force_state(out);
   out["filter"] = Array(6, filter_.data());
   out["filter_acceleration"] = array3(filter_acceleration_);
-  out["held_error"] = array3(held_error_);
-  out["p_desired"] = array3(p_desired_);
   out["p_reference"] = array3(p_reference_);
-  out["p_error"] = array3(p_error_);
-  out["force_desired"] = array3(f_desired_);
-  out["force_measured"] = array3(f_measured_);
-  out["force_error"] = array3(f_error_);
-  out["singular"] = singular_;
-  out["min_singular_value"] = sigma_min_;
   return out;
 }
 

@@ -51,6 +51,16 @@ def _finish_singularity(controller: TaskSpaceBase, values: dict[str, Any]) -> No
     controller._sigma_min = float(values["min_singular_value"])
 
 
+def _finish_force_law(controller: Any, state: dict[str, Any]) -> None:
+    """Hands what both force laws keep (see ForceLaw in native/task_space_laws.hpp) back to the controller."""
+    controller._t_last = float(state["t_last"])
+    controller._held_error = state["held_error"]
+    controller._p_desired, controller._p_error = state["p_desired"], state["p_error"]
+    controller._f_desired, controller._f_measured = state["force_desired"], state["force_measured"]
+    controller._f_error = state["force_error"]
+    _finish_singularity(controller, state)
+
+
 def impedance_law(controller: Any, native: NativeKit) -> CompiledLaw | None:
     """The compiled :class:`~puma_control.controllers.TaskSpaceImpedance`, or None.
 
@@ -110,13 +120,9 @@ def parallel_force_law(controller: Any, native: NativeKit) -> CompiledLaw | None
 
     def finish(law: Any, last: FinalControl) -> None:
         state = law.state()
-        controller._t_last = float(state["t_last"])
+        _finish_force_law(controller, state)
         controller._filter, controller._filter_acceleration = state["filter"], state["filter_acceleration"]
-        controller._held_error = state["held_error"]
-        controller._p_desired, controller._p_reference = state["p_desired"], state["p_reference"]
-        controller._p_error, controller._f_desired = state["p_error"], state["force_desired"]
-        controller._f_measured, controller._f_error = state["force_measured"], state["force_error"]
-        _finish_singularity(controller, state)
+        controller._p_reference = state["p_reference"]
 
     return CompiledLaw(law, controller.model, telemetry, needs_force=True, finish=finish)
 
@@ -144,11 +150,8 @@ def hybrid_force_law(controller: Any, native: NativeKit) -> CompiledLaw | None:
 
     def finish(law: Any, last: FinalControl) -> None:
         state = law.state()
-        c._t_last = float(state["t_last"])
+        _finish_force_law(c, state)
         c._engaged, c._engagements = bool(state["engaged"]), int(state["engagements"])
-        c._integral, c._held_error, c._command = state["integral"], state["held_error"], state["command"]
-        c._p_desired, c._p_error, c._f_desired = state["p_desired"], state["p_error"], state["force_desired"]
-        c._f_measured, c._f_error = state["force_measured"], state["force_error"]
-        _finish_singularity(c, state)
+        c._integral, c._command = state["integral"], state["command"]
 
     return CompiledLaw(law, controller.model, telemetry, needs_force=True, finish=finish)

@@ -120,10 +120,7 @@ def run_compiled_law(
     try:
         while row <= steps:
             clock[0] = t0 + row * dt
-            begin = row
-            row, status = loop.run(row, min(row + chunk, steps))
-            recorder.rows = row
-            _record_outside(simulator, outside, recorder, begin + 1, min(row, steps), t0)
+            row, status = _run_rows(simulator, loop, outside, recorder, row, min(row + chunk, steps), steps, t0)
             if progress is not None:
                 progress(min(row - 1, steps) * dt, steps * dt)
             if status:  # the error's partial result gets every column of the rows so far
@@ -131,6 +128,18 @@ def run_compiled_law(
                 _check(simulator, status, row, t0, recorder)
     finally:
         _finish(spec, _record(spec, table, environment, recorder, every), recorder, every, t0, dt, environment)
+
+
+def _run_rows(
+    simulator: Simulator, loop: Any, outside: Any, recorder: Recorder, begin: int, end: int, steps: int, t0: float
+) -> tuple[int, int]:
+    """Rows ``begin .. end`` by the compiled loop (fewer when it stops), each stepped to the next
+    up to row ``steps``, the joint-limit excursions of the rows reached recorded; returns the
+    first row not finished and the loop's status."""
+    row, status = loop.run(begin, end)
+    recorder.rows = row
+    _record_outside(simulator, outside, recorder, begin + 1, min(row, steps), t0)
+    return row, status
 
 
 def _measurement(recorder: Recorder, k: int, t: float, environment: CompiledEnvironment | None) -> Measurement:
@@ -172,8 +181,7 @@ def _finish(
     if recorder.rows and spec.finish is not None:
         k = (recorder.rows - 1) // every * every
         t = t0 + k * dt
-        force = recorder.contact_force[k].copy() if environment is not None else None
-        spec.finish(spec.law, FinalControl(t, Measurement(t, recorder.q[k].copy(), recorder.v[k].copy(), force), last))
+        spec.finish(spec.law, FinalControl(t, _measurement(recorder, k, t, environment), last))
 
 
 def run_python_law_in_environment(
@@ -224,9 +232,9 @@ def run_python_law_in_environment(
                     delayed.append(measurement)
                     measurement = delayed[0]
                 loop.hold(control_torques(simulator, k, t, measurement, recorder))
-            row, status = loop.run(k, min((k // every + 1) * every - 1, steps))
-            recorder.rows = row
-            _record_outside(simulator, outside, recorder, k + 1, min(row, steps), t0)
+            row, status = _run_rows(
+                simulator, loop, outside, recorder, k, min((k // every + 1) * every - 1, steps), steps, t0
+            )
             if progress is not None:
                 for done in range(k, row):
                     if done % report_every == 0 or done == steps:
