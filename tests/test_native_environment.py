@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from same_runs import METADATA_KEYS, assert_close, assert_same_runs
 
 from puma_control import load_example_robot, load_puma
 from puma_control.controllers import ComputedTorque
@@ -27,9 +28,6 @@ from puma_control.simulation.compiled_law import compiled_law
 from puma_control.simulation.native_environment import compiled_environment
 from puma_control.trajectories import Sinusoid
 
-SAME_NUMBERS = 1e-12
-"""Relative (and absolute, near zero) tolerance of "the same numbers": round-off only."""
-
 needs_native = pytest.mark.skipif(not native.native_available(), reason=native.native_status())
 
 ROBOTS = {
@@ -39,8 +37,7 @@ ROBOTS = {
 }
 
 
-def _close(actual, expected, what):
-    np.testing.assert_allclose(actual, expected, rtol=SAME_NUMBERS, atol=SAME_NUMBERS, err_msg=what)
+_close = assert_close
 
 
 def _start(plant):
@@ -107,19 +104,7 @@ def _pair(plant, make_controller, elements, **options):
 
 
 def _assert_same_runs(python_result, native_result, what):
-    expected, actual = python_result.to_dict(), native_result.to_dict()
-    assert sorted(actual) == sorted(expected)
-    for key, value in expected.items():
-        if key == "metadata":
-            continue
-        if isinstance(value, dict):
-            assert sorted(actual[key]) == sorted(value), f"{what}: {key}"
-            for name, column in value.items():
-                _close(actual[key][name], column, f"{what}: {key}[{name}]")
-        else:
-            _close(actual[key], value, f"{what}: {key}")
-    for key in ("status", "joint_limits", "effects", "environment", "walls"):
-        assert native_result.metadata[key] == python_result.metadata[key], key
+    assert_same_runs(python_result, native_result, what, metadata_keys=(*METADATA_KEYS, "environment", "walls"))
 
 
 @needs_native

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from same_runs import SAME_NUMBERS, assert_close, assert_same_runs
 
 from puma_control import load_example_robot, load_puma
 from puma_control.controllers import SlidingAdaptive, SlidingRobust
@@ -18,10 +19,9 @@ from puma_control.simulation import Simulator, native
 from puma_control.simulation.compiled_law import compiled_law
 from puma_control.trajectories import MinimumJerk
 
-SAME_NUMBERS = 1e-12
-"""Tolerance of "the same numbers", relative to each column's largest entry (absolute below
-1): round-off only (the laws' dot products and the bound's LU solve sum in another order than
-NumPy's BLAS and LAPACK; see tests/test_native_sliding_laws.py)."""
+# SAME_NUMBERS is here relative to each column's largest entry (absolute below 1): the laws'
+# dot products and the bound's LU solve sum in another order than NumPy's BLAS and LAPACK
+# (see tests/test_native_sliding_laws.py).
 SENSITIVE_RUNS = {("puma 6-DOF", "adaptive, base parameters"): 1e-11}
 """Runs that amplify round-off: one ulp more in q0 moves the Python run itself by about 1e-12
 of its velocities' scale (the stiff coupled wrist; test below), so the compiled run, whose
@@ -66,25 +66,11 @@ CONTROLLERS = {
 
 
 def _close(actual, expected, what, tolerance=SAME_NUMBERS):
-    expected = np.asarray(expected)
-    scale = max(1.0, float(np.nanmax(np.abs(expected)))) if expected.size else 1.0
-    np.testing.assert_allclose(actual, expected, rtol=tolerance, atol=tolerance * scale, err_msg=what)
+    assert_close(actual, expected, what, tolerance)
 
 
 def _assert_same_runs(python_result, native_result, what, tolerance=SAME_NUMBERS):
-    expected, actual = python_result.to_dict(), native_result.to_dict()
-    assert sorted(actual) == sorted(expected)
-    for key, value in expected.items():
-        if key == "metadata":
-            continue
-        if isinstance(value, dict):
-            assert sorted(actual[key]) == sorted(value), f"{what}: {key}"
-            for name, column in value.items():
-                _close(actual[key][name], column, f"{what}: {key}[{name}]", tolerance)
-        else:
-            _close(actual[key], value, f"{what}: {key}", tolerance)
-    for key in ("status", "joint_limits", "effects"):
-        assert native_result.metadata[key] == python_result.metadata[key], key
+    assert_same_runs(python_result, native_result, what, tolerance)
 
 
 class _NoPythonUpdate:

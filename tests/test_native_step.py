@@ -8,6 +8,7 @@ import dataclasses
 import numpy as np
 import pinocchio as pin
 import pytest
+from same_runs import assert_close, assert_same_runs
 
 from puma_control import load_example_robot, load_puma
 from puma_control.controllers import ComputedTorque
@@ -19,9 +20,6 @@ from puma_control.simulation.integrators import JOINT_STEPPERS
 from puma_control.simulation.plant_effects import JointFriction, MeasurementNoise, PlantEffects
 from puma_control.simulation.recorder import Recorder
 from puma_control.trajectories import MinimumJerk
-
-SAME_NUMBERS = 1e-12
-"""Relative (and absolute, near zero) tolerance of "the same numbers": round-off only."""
 
 needs_native = pytest.mark.skipif(not native.native_available(), reason=native.native_status())
 
@@ -38,8 +36,7 @@ def _robots():
 ROBOTS = _robots()
 
 
-def _close(actual, expected, what):
-    np.testing.assert_allclose(actual, expected, rtol=SAME_NUMBERS, atol=SAME_NUMBERS, err_msg=what)
+_close = assert_close
 
 
 @needs_native
@@ -106,15 +103,6 @@ def _pair(plant, make_controller, **options):
     return runs
 
 
-def _assert_same_runs(python_result, native_result, what):
-    for key, value in python_result.to_dict().items():
-        if key == "metadata":
-            continue
-        _close(native_result.to_dict()[key], value, f"{what}: {key}")
-    for key in ("status", "joint_limits", "effects"):
-        assert native_result.metadata[key] == python_result.metadata[key], key
-
-
 @needs_native
 @pytest.mark.parametrize("integrator", sorted(JOINT_STEPPERS))
 @pytest.mark.parametrize("name", sorted(ROBOTS))
@@ -129,7 +117,7 @@ def test_closed_loop_runs_are_the_same_with_either_step(name, integrator):
         python, compiled = _pair(
             plant, lambda: ComputedTorque(plant, reference), integrator=integrator, joint_limits="warn", **options
         )
-        _assert_same_runs(python.run(0.3, q0), compiled.run(0.3, q0), f"{name} {integrator} {options}")
+        assert_same_runs(python.run(0.3, q0), compiled.run(0.3, q0), f"{name} {integrator} {options}")
 
 
 class _JointPD:
@@ -150,7 +138,7 @@ def test_a_users_own_controller_runs_unchanged_on_the_compiled_step():
     plant = ROBOTS["puma 3-DOF"]
     q0 = plant.named_configurations["qn"]
     python, compiled = _pair(plant, lambda: _JointPD(q0 + 0.2))
-    _assert_same_runs(python.run(0.5, q0), compiled.run(0.5, q0), "JointPD")
+    assert_same_runs(python.run(0.5, q0), compiled.run(0.5, q0), "JointPD")
 
 
 @needs_native
@@ -163,7 +151,7 @@ def test_divergence_and_joint_limit_errors_are_the_same_with_either_step():
             simulator.run(1.0, q0)
         errors.append(caught.value)
     assert errors[0].time == errors[1].time
-    _assert_same_runs(errors[0].result, errors[1].result, "diverged")
+    assert_same_runs(errors[0].result, errors[1].result, "diverged")
     errors = []
     for simulator in _pair(plant, lambda: _JointPD(q0 + np.array([0.0, 0.0, 4.0])), joint_limits="error"):
         with pytest.raises(JointLimitError) as caught:
@@ -172,7 +160,7 @@ def test_divergence_and_joint_limit_errors_are_the_same_with_either_step():
     assert errors[0].time == errors[1].time and str(errors[0]) == str(errors[1])
     warned = [s.run(2.0, q0) for s in _pair(plant, lambda: _JointPD(q0 + np.array([0.0, 0.0, 4.0])))]
     assert warned[0].metadata["joint_limits"]["violations"]
-    _assert_same_runs(warned[0], warned[1], "joint limits warn")
+    assert_same_runs(warned[0], warned[1], "joint limits warn")
 
 
 class _OwnSpringWall(SpringWall):
@@ -214,7 +202,7 @@ def test_the_compiled_computed_torque_loop_gives_the_python_rows(name, control_p
     calls = []
     compiled_result = compiled.run(0.3, q0, progress=lambda done, total: calls.append(done))
     assert compiled_law(compiled) is not None  # the law itself ran compiled
-    _assert_same_runs(python.run(0.3, q0), compiled_result, f"{name} computed torque")
+    assert_same_runs(python.run(0.3, q0), compiled_result, f"{name} computed torque")
     assert 50 <= len(calls) <= 110 and calls[-1] == pytest.approx(0.3)
     for key, value in python.controller.telemetry().items():  # the controller ends in the same state
         _close(compiled.controller.telemetry()[key], value, key)
@@ -231,7 +219,7 @@ def test_the_compiled_loop_clips_to_the_torque_limit_as_python_does(name):
     expected, result = python.run(0.2, q0), compiled.run(0.2, q0)
     assert compiled_law(compiled) is not None  # the law ran compiled
     assert (np.abs(expected.tau) == 5.0).any() and (expected.tau != expected.tau_command).any()  # it did clip
-    _assert_same_runs(expected, result, f"{name} torque limit")
+    assert_same_runs(expected, result, f"{name} torque limit")
 
 
 def test_noise_and_delay_run_the_python_update():
@@ -260,10 +248,10 @@ def test_divergence_and_limits_of_the_compiled_computed_torque_loop():
                 simulator.run(1.0, q0)
             errors.append(caught.value)
         assert errors[0].time == errors[1].time and str(errors[0]) == str(errors[1])
-        _assert_same_runs(errors[0].result, errors[1].result, "limits")
+        assert_same_runs(errors[0].result, errors[1].result, "limits")
         warned = [s.run(1.0, q0) for s in _pair(plant, make)]
         assert warned[0].metadata["joint_limits"]["violations"]
-        _assert_same_runs(warned[0], warned[1], "joint limits warn")
+        assert_same_runs(warned[0], warned[1], "joint limits warn")
     wild = lambda: ComputedTorque(plant, MinimumJerk(q0, q0 + 30.0, 0.05), kp=1e6, kd=2e3)  # noqa: E731
     errors = []
     for simulator in _pair(plant, wild, max_joint_speed=50.0, joint_limits=None):
@@ -271,7 +259,7 @@ def test_divergence_and_limits_of_the_compiled_computed_torque_loop():
             simulator.run(1.0, q0)
         errors.append(caught.value)
     assert errors[0].time == errors[1].time
-    _assert_same_runs(errors[0].result, errors[1].result, "diverged")
+    assert_same_runs(errors[0].result, errors[1].result, "diverged")
 
 
 @needs_native
@@ -318,4 +306,4 @@ def test_a_compiled_law_must_list_its_telemetry_and_one_that_needs_the_sensor_ne
     sensing.controller.prepare(np.arange(0, 11) * 1e-3)
     assert compiled_law(sensing) is None  # no environment, no sensor: the Python update runs
     python, compiled = (Simulator(plant, ComputedTorque(plant, reference), native=False), sensing)
-    _assert_same_runs(python.run(0.01, q0), compiled.run(0.01, q0), "sensing law without sensor")
+    assert_same_runs(python.run(0.01, q0), compiled.run(0.01, q0), "sensing law without sensor")
