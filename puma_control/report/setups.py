@@ -12,6 +12,7 @@ import numpy as np
 
 from puma_control.analysis.metrics import tracking_errors
 from puma_control.model.protocol import RobotModel
+from puma_control.model.run_kinematics import frame_positions
 from puma_control.report.defaults import JOINT_TRAJECTORY_DURATION
 from puma_control.report.typed_metrics import StudyMetrics
 from puma_control.simulation.result import SimulationResult
@@ -51,7 +52,7 @@ def desired_ee_path(model: RobotModel, q_desired: np.ndarray) -> np.ndarray:
         model: The robot (its kinematics).
         q_desired: Desired joint positions, in [rad], shape (N, nq).
     """
-    return np.array([model.frame_position(q) for q in q_desired])
+    return frame_positions(model, q_desired)
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -160,7 +160,9 @@ def disturbance_peak(result: SimulationResult, plant: RobotModel, force: float) 
     """
     effect = EndEffectorForceBound(plant, 1.0)
     d = np.full(3, float(force))
-    return np.max(np.abs([effect.matrix(q) @ d for q in result.q]), axis=0)
+    matrices = effect.matrices(result.q)
+    effects = sum(matrices[:, :, i] * d[i] for i in range(3))  # the per-sample product's order of sums
+    return np.max(np.abs(effects), axis=0)
 
 
 @dataclass(frozen=True, kw_only=True)
