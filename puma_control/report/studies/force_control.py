@@ -24,6 +24,7 @@ with the report's ``Hm = 20 I`` [kg], ``D = 50 I`` [N s/m], ``K = 500 I`` [N/m],
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -115,4 +116,16 @@ def desired_joint_path(result: SimulationResult, q0: np.ndarray) -> np.ndarray:
         result: A run whose telemetry holds ``p_desired``.
         q0: Warm start, in [rad], (3,).
     """
-    return joint_path(load_puma("planar"), result.telemetry["p_desired"], q0)
+    path, start = (
+        np.ascontiguousarray(result.telemetry["p_desired"], dtype=np.float64),
+        np.asarray(q0, dtype=np.float64),
+    )
+    return _joint_path_of(path.tobytes(), path.shape, start.tobytes()).copy()
+
+
+@lru_cache(maxsize=4)
+def _joint_path_of(path: bytes, shape: tuple[int, ...], q0: bytes) -> np.ndarray:
+    """:func:`joint_path` on the planar model, kept by the bytes of its inputs: the true and
+    planar runs share their reference, so the second run and the figures reuse it."""
+    positions = np.frombuffer(path, dtype=np.float64).reshape(shape)
+    return joint_path(load_puma("planar"), positions, np.frombuffer(q0, dtype=np.float64))
