@@ -26,7 +26,7 @@ from puma_control.model.pinocchio_model import PinocchioModel
 from puma_control.report.prose import joined, render_notes
 from puma_control.report.registry import Results, Study, StudyRun, register
 from puma_control.report.setups import timed
-from puma_control.report.studies.force_control import DT, PUSH_DIRECTION, force_study_setup
+from puma_control.report.studies.force_control import DT, PUSH_DIRECTION, ForceStudySetup, force_study_setup
 from puma_control.report.studies.hybrid_force_claims import CLAIMS, HybridMetrics, HybridRunMetrics
 from puma_control.report.studies.hybrid_loop import (
     DESIRED_FORCE,
@@ -72,6 +72,8 @@ def run_hybrid_force(
     duration: float = DURATION,
     control_period: float = DT,
     undamped_ground: bool = False,
+    model: PinocchioModel | None = None,
+    setup: ForceStudySetup | None = None,
 ) -> tuple[SimulationResult, float]:
     """One hybrid run (planar controller model).
 
@@ -83,6 +85,8 @@ def run_hybrid_force(
         duration: Run length, in [s].
         control_period: Controller period, in [s] (a multiple of the 1 ms step).
         undamped_ground: Use the wall without its ground damper.
+        model: The controller's model, if already loaded (default: a fresh planar PUMA).
+        setup: :func:`force_study_setup`, if already made.
 
     Returns:
         ``(result, wall_time [s])``.
@@ -90,9 +94,9 @@ def run_hybrid_force(
     Raises:
         SimulationDivergedError: The run diverged (its ``result`` holds what was computed).
     """
-    setup = force_study_setup()
+    setup = force_study_setup() if setup is None else setup
     controller = HybridForceMotion(
-        load_puma("planar"),
+        load_puma("planar") if model is None else model,
         setup.reference,
         DESIRED_FORCE,
         force_direction=PUSH_DIRECTION,

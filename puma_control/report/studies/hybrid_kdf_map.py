@@ -65,7 +65,7 @@ def kdf_boundary_point(values: Mapping[str, Any], seed: int) -> dict[str, float]
         "sampled_damping_limit_Ns_per_m": 2.0 * mass / period,
         "contact_apparent_mass_kg": mass,
     }
-    run = {"control_period": period, "duration": float(p["duration"])}
+    run: dict[str, Any] = {"control_period": period, "duration": float(p["duration"])}
     probes_count = 0
     if math.isnan(linear):
         at_zero = probe_stability(p["plant"], 0.0, **run)

@@ -10,6 +10,8 @@ over each control period ``T``, and the wall's reaction ``-f`` acts continuously
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from scipy.linalg import expm
 
@@ -58,15 +60,27 @@ def normal_loop_matrices(
         force [N], and the feedback ``u = K state`` (plus constants) of
         ``u = f_d + K_f (f_d - f) - K_df x'``; ``A_plant + B K`` is the continuous closed loop.
     """
-    k, c = wall.stiffness, wall.damping
-    contact = np.array([k, c, -k, -c])  # f = k (x - w) + c (x' - w')
+    a, b = _plant_matrices(mass, _wall_constants(wall))
+    contact = np.array([wall.stiffness, wall.damping, -wall.stiffness, -wall.damping])  # f = k (x - w) + c (x' - w')
+    gain = -(kf * contact + np.array([0.0, kdf, 0.0, 0.0]))
+    return a, b, gain
+
+
+def _wall_constants(wall: SpringWall) -> tuple[float, float, float, float, float]:
+    """``(k, c, k_g, b_g, m_w)`` of the wall: what the normal loop's plant depends on."""
+    return (wall.stiffness, wall.damping, wall.ground_stiffness, wall.ground_damping, wall.mass)
+
+
+def _plant_matrices(mass: float, constants: tuple[float, float, float, float, float]) -> tuple[np.ndarray, np.ndarray]:
+    """``(A_plant, B)`` of :func:`normal_loop_matrices` from the wall's constants."""
+    k, c, ground_stiffness, ground_damping, wall_mass = constants
+    contact = np.array([k, c, -k, -c])
     a = np.zeros((4, 4))
     a[0, 1] = a[2, 3] = 1.0
     a[1] = -contact / mass
-    a[3] = (contact - np.array([0.0, 0.0, wall.ground_stiffness, wall.ground_damping])) / wall.mass
+    a[3] = (contact - np.array([0.0, 0.0, ground_stiffness, ground_damping])) / wall_mass
     b = np.array([0.0, 1.0 / mass, 0.0, 0.0])
-    gain = -(kf * contact + np.array([0.0, kdf, 0.0, 0.0]))
-    return a, b, gain
+    return a, b
 
 
 def normal_loop_decay_rate(mass: float, kf: float, kdf: float, wall: SpringWall) -> float:
@@ -93,13 +107,25 @@ def normal_loop_spectral_radius(mass: float, kf: float, kdf: float, wall: Spring
         wall: The wall.
         period: Control period, in [s].
     """
-    a, b, gain = normal_loop_matrices(mass, kf, kdf, wall)
+    _, _, gain = normal_loop_matrices(mass, kf, kdf, wall)
+    exponential = _held_plant_exponential(mass, _wall_constants(wall), period)
+    closed = exponential[:4, :4] + np.outer(exponential[:4, 4], gain)
+    return float(np.abs(np.linalg.eigvals(closed)).max())
+
+
+@lru_cache(maxsize=16)
+def _held_plant_exponential(
+    mass: float, constants: tuple[float, float, float, float, float], period: float
+) -> np.ndarray:
+    """``expm([[A_plant, B], [0, 0]] T)``, the plant over one period with its input held
+    (read-only): it does not depend on the gains, so a bisection over K_df computes it once."""
+    a, b = _plant_matrices(mass, constants)
     block = np.zeros((5, 5))
     block[:4, :4] = a
     block[:4, 4] = b
     exponential = expm(block * period)
-    closed = exponential[:4, :4] + np.outer(exponential[:4, 4], gain)
-    return float(np.abs(np.linalg.eigvals(closed)).max())
+    exponential.flags.writeable = False
+    return exponential
 
 
 def normal_loop_threshold(

@@ -11,8 +11,10 @@ import numpy as np
 
 from puma_control.analysis.signal_measures import oscillation
 from puma_control.errors import SimulationDivergedError
-from puma_control.report.studies.force_control import DT, PUSH_DIRECTION
+from puma_control.model.pinocchio_model import PinocchioModel
+from puma_control.report.studies.force_control import DT, PUSH_DIRECTION, ForceStudySetup, force_study_setup
 from puma_control.report.studies.hybrid_force import run_hybrid_force
+from puma_control.robots.puma560 import load_puma
 from puma_control.simulation.result import SimulationResult
 
 SWEEP_DURATION = 3.0
@@ -54,7 +56,13 @@ class StabilityProbe:
 
 
 def probe_stability(
-    plant_variant: str, kdf: float, *, control_period: float = DT, duration: float = SWEEP_DURATION
+    plant_variant: str | PinocchioModel,
+    kdf: float,
+    *,
+    control_period: float = DT,
+    duration: float = SWEEP_DURATION,
+    model: PinocchioModel | None = None,
+    setup: ForceStudySetup | None = None,
 ) -> StabilityProbe:
     """Run the hybrid study with ``kdf`` and judge stability: unstable if the run diverges or
     the force oscillation (:func:`oscillation`) over the last 0.25 s is neither below
@@ -62,14 +70,18 @@ def probe_stability(
     sustained or growing oscillation; a contact lost and regained keeps it up).
 
     Args:
-        plant_variant: ``"true"`` or ``"planar"``.
+        plant_variant: ``"true"`` or ``"planar"``, or the plant model itself.
         kdf: Force damping, in [N s/m].
         control_period: Controller period, in [s].
         duration: Run length, in [s].
+        model: The controller's model, if already loaded (:func:`run_hybrid_force`).
+        setup: The force studies' setup, if already made.
     """
     started = time.perf_counter()
     try:
-        result, wall_time = run_hybrid_force(plant_variant, kdf, duration=duration, control_period=control_period)
+        result, wall_time = run_hybrid_force(
+            plant_variant, kdf, duration=duration, control_period=control_period, model=model, setup=setup
+        )
     except SimulationDivergedError as error:
         engagements = float(error.result.telemetry["engagements"][-1]) if error.result is not None else float("nan")
         return StabilityProbe(
@@ -119,3 +131,85 @@ def find_kdf_threshold(
         else:
             high = middle
     return float(np.sqrt(low * high)), probes
+
+
+NEIGHBOUR_STEPS = (1, 1)
+"""The first steps of :func:`search_kdf_threshold` away from the middle, in points (one point is
+a factor ``ratio`` or less); then each step doubles."""
+
+
+def bisection_points(low: float, high: float, ratio: float) -> list[float]:
+    """The ends of the brackets :func:`find_kdf_threshold` can finish in, in increasing order
+    [N s/m]: ``low``, the midpoints it may probe, ``high``, computed with its own arithmetic (so
+    each is the very float it would probe).
+
+    Args:
+        low: Lower end of the bracket, in [N s/m].
+        high: Upper end, in [N s/m].
+        ratio: Bisection stops when ``high / low`` is at most this.
+    """
+    if high / low <= ratio:
+        return [low, high]
+    middle = float(np.sqrt(low * high))
+    return bisection_points(low, middle, ratio) + bisection_points(middle, high, ratio)[1:]
+
+
+def search_kdf_threshold(
+    plant_variant: str,
+    low: float,
+    high: float,
+    *,
+    ratio: float,
+    control_period: float = DT,
+    duration: float = SWEEP_DURATION,
+) -> tuple[float, list[StabilityProbe]]:
+    """:func:`find_kdf_threshold`'s answer with fewer runs when the threshold lies near the
+    bracket's middle (the full sweeps centre it on the linear model's prediction).
+
+    It probes only the points bisection could probe (:func:`bisection_points`): bisection's
+    first midpoint first, then steps of 1, 1, 2, 4, ... points towards the threshold (the neighbours of the
+    prediction first, then doubling) until a stable and an unstable probe bracket it, then
+    halves the points between. Where stability is monotone in
+    K_df (what a threshold presumes) it ends at bisection's last bracket, so it returns the same
+    geometric mean, NaN alike when the threshold is outside ``[low, high]``, and its largest
+    stable and smallest unstable probes are bisection's.
+
+    Args:
+        plant_variant: ``"true"`` or ``"planar"``.
+        low: Lower end of the search, in [N s/m].
+        high: Upper end, in [N s/m].
+        ratio: The bisection's last bracket has ``high / low`` at most this.
+        control_period: Controller period, in [s].
+        duration: Run length, in [s].
+
+    Returns:
+        The geometric mean of the last bracket (NaN if ``low`` is unstable or ``high``
+        stable) and every probe, in the order run.
+    """
+    points = bisection_points(low, high, ratio)
+    last = len(points) - 1
+    # The runs differ only in K_df: load the models and the setup once for all of them.
+    plant, model, setup = load_puma(plant_variant), load_puma("planar"), force_study_setup()
+    stable, unstable = -1, last + 1  # largest stable and smallest unstable index known
+    probes: list[StabilityProbe] = []
+    # Start at bisection's first midpoint (the linear model's prediction in the full sweeps).
+    index = points.index(float(np.sqrt(low * high))) if last > 1 else 0
+    steps, step = iter(NEIGHBOUR_STEPS), 1
+    while True:
+        probe = probe_stability(
+            plant, points[index], control_period=control_period, duration=duration, model=model, setup=setup
+        )
+        probes.append(probe)
+        if probe.stable:
+            stable = index
+        else:
+            unstable = index
+        if unstable == 0 or stable == last:
+            return float("nan"), probes
+        if unstable - stable == 1:
+            return float(np.sqrt(points[stable] * points[unstable])), probes
+        if stable >= 0 and unstable <= last:
+            index = (stable + unstable) // 2
+        else:  # only one side known: step on towards the other
+            step = next(steps, None) or 2 * step
+            index = max(0, unstable - step) if stable < 0 else min(last, stable + step)

@@ -1,7 +1,8 @@
-"""``hybrid-kdf-sweep``: bisection on the hybrid study's force damping ``K_df`` for the value
-where the loop goes unstable, with simulated runs, beside the prediction of the linear
-two-mass model of the normal loop sampled at the control period
-(:mod:`~puma_control.report.studies.hybrid_loop`); claim C34."""
+"""``hybrid-kdf-sweep``: the hybrid study's force damping ``K_df`` at which the loop goes
+unstable, bracketed to 5 % in log K_df with simulated runs (bisection's answer, searched from
+the linear model's prediction outwards: :func:`~puma_control.report.studies.hybrid_stability.
+search_kdf_threshold`), beside the prediction of the linear two-mass model of the normal loop
+sampled at the control period (:mod:`~puma_control.report.studies.hybrid_loop`); claim C34."""
 
 from __future__ import annotations
 
@@ -26,7 +27,7 @@ from puma_control.report.studies.hybrid_stability import (
     OSCILLATION_WINDOW,
     SWEEP_DURATION,
     StabilityProbe,
-    find_kdf_threshold,
+    search_kdf_threshold,
 )
 from puma_control.report.typed_metrics import StudyMetrics
 from puma_control.simulation.result import SimulationResult
@@ -128,11 +129,11 @@ def simulate(quick: bool) -> StudyRun:
         probes: list[StabilityProbe] = []
         threshold = math.nan
         if not quick or label == "true_1ms":
-            # Full runs search a factor 2 either side of the linear model's threshold; both ends
-            # are simulated, so a wrong guess shows as NaN rather than a wrong threshold.
+            # Full runs search a factor 2 either side of the linear model's threshold, from it
+            # outwards; a threshold outside shows as NaN (an end probed), not as a wrong value.
             linear = values[f"kdf_threshold_linear_model_{steps}ms_Ns_per_m"]
             low, high = (5e3, 6e4) if quick else (0.5 * linear, 2.0 * linear)
-            threshold, probes = find_kdf_threshold(
+            threshold, probes = search_kdf_threshold(
                 variant, low, high, ratio=ratio, control_period=steps * DT, duration=duration
             )
         values[f"kdf_threshold_{label}_Ns_per_m"] = threshold
@@ -227,7 +228,8 @@ register(
         "hybrid-kdf-sweep",
         "hybrid motion/force control: the force damping K_df at which the loop goes unstable (report: ~1400)",
         "the hybrid-force study's setup, true plant (and, in full runs, the planar plant and a 2 ms control period); "
-        "bisection in log K_df between a stable and an unstable simulated run, 3 s runs",
+        "bisection's bracket in log K_df between a stable and an unstable simulated run (searched from the linear "
+        "model's prediction outwards), 3 s runs",
         simulate,
         SweepMetrics,
         figures,
