@@ -90,7 +90,9 @@ def test_times_that_are_not_numbers_are_refused_with_the_expected_shape():
 def test_non_finite_times_are_listed_up_to_ten():
     times = np.arange(14.0)
     times[1:13] = np.nan  # 12 bad instants
-    with pytest.raises(InvalidInputError, match=r"^t contains NaN or inf at index \[1, 2, 3, 4, 5, 6, 7, 8, 9, 10\]$"):
+    with pytest.raises(
+        InvalidInputError, match=r"^t contains NaN or inf at index \[1, 2, 3, 4, 5, 6, 7, 8, 9, 10\]; clean"
+    ):
         as_time_array(times)
 
 
@@ -101,12 +103,14 @@ def test_times_out_of_order_name_the_first_pair_and_their_values():
 
 
 def test_a_signal_with_no_columns_is_refused():
-    with pytest.raises(InvalidInputError, match=r"^y has shape \(5, 0\): no columns$"):
+    with pytest.raises(InvalidInputError, match=r"^y has shape \(5, 0\): no columns; pass at least one column$"):
         as_signal(np.zeros((5, 0)), 5, "y")
 
 
 def test_a_scalar_signal_is_refused():
-    with pytest.raises(InvalidInputError, match=r"^y must have shape \(N,\) or \(N, n\), got a scalar$"):
+    with pytest.raises(
+        InvalidInputError, match=r"^y must have shape \(N,\) or \(N, n\), got a scalar; pass one value per"
+    ):
         as_signal(1.0, 5, "y")
 
 
@@ -116,7 +120,7 @@ def test_a_signal_of_the_wrong_length_says_to_pass_a_row_per_sample():
 
 
 def test_a_non_finite_scalar_is_named_with_its_value():
-    with pytest.raises(InvalidInputError, match=r"^x must be finite, got inf$"):
+    with pytest.raises(InvalidInputError, match=r"^x must be finite, got inf; pass a finite number$"):
         as_finite_array(np.inf, "x")
 
 
@@ -140,6 +144,29 @@ def test_non_finite_entries_are_listed_up_to_ten_and_counted_beyond(bad, more):
     with pytest.raises(InvalidInputError) as raised:
         as_finite_array(x, "x")
     assert str(raised.value) == expected
+
+
+@pytest.mark.parametrize(
+    "check",
+    [
+        lambda: as_time_array(np.zeros((2, 2))),
+        lambda: as_time_array([0.0]),
+        lambda: as_time_array([0.0, np.nan]),
+        lambda: as_time_array([0.0, 0.0]),
+        lambda: as_finite_array(np.zeros((2, 2, 2)), "x"),
+        lambda: as_finite_array(np.nan, "x"),
+        lambda: as_finite_array([np.nan], "x"),
+        lambda: as_signal(np.zeros((2, 0)), 2, "y"),
+        lambda: as_signal(0.0, 2, "y"),
+        lambda: as_signal(np.zeros(3), 2, "y"),
+        lambda: window_length(-1.0, 1.0, 0.1, "t[-1] - t[0]"),
+    ],
+)
+def test_every_check_says_what_was_wrong_and_what_to_do(check):
+    with pytest.raises(InvalidInputError) as raised:
+        check()
+    assert raised.value.problem and raised.value.remedy
+    assert raised.value.remedy.split(" ", 1)[0] in {"pass", "clean", "sort"}
 
 
 def test_tracking_errors_of_different_columns_say_to_pass_the_same_columns():

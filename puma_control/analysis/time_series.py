@@ -35,13 +35,15 @@ def as_finite_array(value: object, name: str, *, max_ndim: int = 2) -> np.ndarra
         raise InvalidInputError(f"{name} must be a numeric array: {exc}") from None
     if array.ndim > max_ndim:
         expected = "(N,) or (N, n)" if max_ndim == 2 else f"at most {max_ndim} dimension(s)"
-        raise InvalidInputError(f"{name} must have shape {expected}, got shape {array.shape}")
+        raise InvalidInputError(
+            f"{name} must have shape {expected}, got shape {array.shape}; pass one row per time sample"
+        )
     if array.ndim == 2 and array.shape[1] == 0:
-        raise InvalidInputError(f"{name} has shape {array.shape}: no columns")
+        raise InvalidInputError(f"{name} has shape {array.shape}: no columns; pass at least one column")
     finite = np.isfinite(array)
     if not finite.all():
         if array.ndim == 0:
-            raise InvalidInputError(f"{name} must be finite, got {float(array)}")
+            raise InvalidInputError(f"{name} must be finite, got {float(array)}; pass a finite number")
         bad = np.argwhere(~finite)
         where = [int(row[0]) if row.size == 1 else tuple(int(i) for i in row) for row in bad[:10]]
         more = f" (first 10 of {len(bad)} shown)" if len(bad) > 10 else ""
@@ -61,13 +63,15 @@ def as_time_array(value: object) -> np.ndarray:
     except (TypeError, ValueError) as exc:
         raise InvalidInputError(f"t must be a numeric array of shape (N,): {exc}") from None
     if times.ndim != 1:
-        raise InvalidInputError(f"t must have shape (N,), got shape {times.shape}")
+        raise InvalidInputError(f"t must have shape (N,), got shape {times.shape}; pass one instant per sample")
     if times.size < 2:
-        raise InvalidInputError(f"t must hold at least 2 samples to span a time interval, got {times.size}")
+        raise InvalidInputError(
+            f"t must hold at least 2 samples to span a time interval, got {times.size}; pass more samples"
+        )
     finite = np.isfinite(times)
     if not finite.all():
         bad = np.flatnonzero(~finite)[:10].tolist()
-        raise InvalidInputError(f"t contains NaN or inf at index {bad}")
+        raise InvalidInputError(f"t contains NaN or inf at index {bad}; clean or trim the data first")
     steps = np.diff(times)
     if not (steps > 0).all():
         k = int(np.flatnonzero(steps <= 0)[0])
@@ -88,7 +92,7 @@ def as_signal(value: object, n_samples: int, name: str) -> np.ndarray:
     """
     array = as_finite_array(value, name)
     if array.ndim == 0:
-        raise InvalidInputError(f"{name} must have shape (N,) or (N, n), got a scalar")
+        raise InvalidInputError(f"{name} must have shape (N,) or (N, n), got a scalar; pass one value per time sample")
     if array.shape[0] != n_samples:
         raise InvalidInputError(
             f"{name} has {array.shape[0]} samples (shape {array.shape}) but t has {n_samples}; "
