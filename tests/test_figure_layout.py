@@ -1,14 +1,14 @@
-"""Stacked panels use fixed margins instead of the constrained layout: nothing they draw may
-fall outside the figure (clipped), even with wide tick labels, and legends placed outside the
-panels still get the constrained layout that makes room for them."""
+"""Figures use fixed margins instead of the constrained layout: nothing they draw may fall
+outside the figure (clipped), even with wide tick labels, with legends placed right of the
+panels, and for the 3-D paths and surfaces."""
 
 import numpy as np
 import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-from puma_control.analysis.figures import time_series_figure
+from puma_control.analysis.figures import cartesian_path_figure, time_series_figure
 from puma_control.analysis.force_figures import stability_sweep_figure, step_comparison_figure
-from puma_control.analysis.sliding_figures import parameter_estimate_figure
+from puma_control.analysis.sliding_figures import bound_surface_figure, parameter_estimate_figure
 
 INSIDE_TOLERANCE = 0.5
 """Slack of the figure's extent check, in [pixel] (rounding of text extents)."""
@@ -33,11 +33,24 @@ def test_stacked_panels_fit_in_the_figure(scale):
     assert _drawn_extent_inside(figure)
 
 
-def test_outside_legends_keep_the_constrained_layout():
+@pytest.mark.parametrize("names", [None, [f"a much longer parameter name {k}" for k in range(10)]])
+def test_legends_right_of_the_panels_fit_in_the_figure(names):
     t = np.linspace(0.0, 1.0, 101)
-    figure = parameter_estimate_figure(t, np.outer(t, np.arange(1.0, 11.0)), "estimates")
-    assert figure.get_layout_engine() is not None
+    figure = parameter_estimate_figure(t, np.outer(t, np.arange(1.0, 11.0)), "estimates", names=names)
+    assert figure.get_layout_engine() is None
     assert _drawn_extent_inside(figure)
+
+
+def test_three_dimensional_figures_fit_in_the_figure():
+    s = np.linspace(0.0, 1.0, 201)
+    path = np.column_stack([0.45 + 0.2 * s, 0.4 * np.sin(6.0 * s), 0.5 + 0.16 * s**2])
+    paths = cartesian_path_figure(path, {"actual": path + 1e-3}, "A title as long as the report's longest path title")
+    a, b = np.linspace(-1.0, 4.0, 21), np.linspace(-4.0, 1.0, 25)
+    values = np.stack([np.add.outer(a, b) ** 2 * 10.0**k for k in range(3)], axis=2)
+    surfaces = bound_surface_figure(a, b, values, "Disturbance bound surfaces")
+    for figure in (paths, surfaces):
+        assert figure.get_layout_engine() is None
+        assert _drawn_extent_inside(figure)
 
 
 def test_single_panel_figures_fit_in_the_figure():

@@ -16,6 +16,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from puma_control.analysis.figures import DESIRED_STYLE, fixed_margin_figure, time_series_figure
+from puma_control.analysis.figures_decimation import plot_series
 from puma_control.model.protocol import RobotModel
 from puma_control.simulation.result import SimulationResult
 
@@ -101,7 +102,7 @@ def step_comparison_figure(
     figure = fixed_margin_figure(8.0, 4.2)
     axis = figure.add_subplot()
     for label, (t, y) in responses.items():
-        axis.plot(t, y, label=label)
+        plot_series(axis, t, y, label=label)
     if final is not None:
         axis.axhline(final, label="static value", **DESIRED_STYLE)
     axis.set_xlabel("time since the step [s]")
@@ -125,9 +126,9 @@ def force_tracking_figure(results: Mapping[str, SimulationResult], title: str, *
     first = next(iter(results.values()))
     figure, ax = _single(title)
     for label, result in results.items():
-        ax.plot(result.t, result.contact_force[:, column], label=label)
+        plot_series(ax, result.t, result.contact_force[:, column], label=label)
     if "force_desired" in first.telemetry:
-        ax.plot(first.t, first.telemetry["force_desired"][:, column], label="desired", **DESIRED_STYLE)
+        plot_series(ax, first.t, first.telemetry["force_desired"][:, column], label="desired", **DESIRED_STYLE)
     ax.set_ylabel(f"contact force {axis} [N]")
     ax.legend(loc="best")
     return figure
@@ -154,7 +155,7 @@ def normalised_errors_figure(
         (position_error, f"position error {position_axis}"),
     ):
         peak = float(np.nanmax(np.abs(signal))) or 1.0
-        ax.plot(result.t, signal / peak, label=f"{label} / {peak:.3g} {'N' if 'force' in label else 'm'}")
+        plot_series(ax, result.t, signal / peak, label=f"{label} / {peak:.3g} {'N' if 'force' in label else 'm'}")
     ax.set_ylabel("normalised error [-]")
     ax.legend(loc="best")
     return figure

@@ -8,16 +8,29 @@ return ``matplotlib.figure.Figure`` objects (no pyplot state, no GUI backend).
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from puma_control.analysis.figures import DESIRED_STYLE, finish_panels, stacked_axes
+from puma_control.analysis.figures import DESIRED_STYLE, finish_panels, legend_width, stacked_axes
+from puma_control.analysis.figures_decimation import plot_series
 
 PARAMETER_NAMES = ("m", "m cx", "m cy", "m cz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
 """Pinocchio's order of the 10 inertial parameters of a body."""
 
-LAYER_STYLE = {"color": "black", "linestyle": "--", "linewidth": 1.0}
+PARAMETER_LEGEND_FONTSIZE = "x-small"
+"""Font size of the parameter estimates' legends (right of their panels)."""
+
+SURFACE_AXES_RECT = (0.3, 0.12, 4.2)
+"""Left, bottom and side of the first surface's (square) axes box, in [inch], with room for
+the panel titles and the figure title above (a fixed box costs no layout pass)."""
+
+SURFACE_PANEL_PITCH = 4.95
+"""Distance between the surfaces' axes boxes, in [inch]: the last panel's z label stays
+inside the figure, which is 5 inches wide per panel."""
+
+LAYER_STYLE: dict[str, Any] = {"color": "black", "linestyle": "--", "linewidth": 1.0}
 """The boundary layer's edges ``±φ``."""
 
 
@@ -47,12 +60,12 @@ def sliding_surface_figure(
     figure, axes = stacked_axes(len(joints))
     for axis, j in zip(axes, joints, strict=True):
         if log_scale:
-            axis.semilogy(t, np.abs(s[:, j]), color="tab:red", label="|s|")
-            axis.semilogy(t, phi[:, j], label="φ", **LAYER_STYLE)
+            plot_series(axis, t, np.abs(s[:, j]), log=True, color="tab:red", label="|s|")
+            plot_series(axis, t, phi[:, j], log=True, label="φ", **LAYER_STYLE)
         else:
-            axis.plot(t, s[:, j], color="tab:red", label="s")
-            axis.plot(t, phi[:, j], label="±φ", **LAYER_STYLE)
-            axis.plot(t, -phi[:, j], **LAYER_STYLE)
+            plot_series(axis, t, s[:, j], color="tab:red", label="s")
+            plot_series(axis, t, phi[:, j], label="±φ", **LAYER_STYLE)
+            plot_series(axis, t, -phi[:, j], **LAYER_STYLE)
     return finish_panels(figure, axes, [f"s{j + 1} [rad/s]" for j in joints], title)
 
 
@@ -81,17 +94,17 @@ def parameter_estimate_figure(
     if names is None:
         names = [f"{PARAMETER_NAMES[i % 10]} (body {i // 10 + 1})" for i in range(count)]
     panels = int(np.ceil(count / per_panel))
-    figure, axes = stacked_axes(panels, height=2.6, legend_outside=True)
+    figure, axes = stacked_axes(panels, height=2.6, right_margin=legend_width(names, PARAMETER_LEGEND_FONTSIZE))
     colours = [f"C{i}" for i in range(10)]
     for panel, axis in enumerate(axes):
         for offset, index in enumerate(range(panel * per_panel, min(count, (panel + 1) * per_panel))):
             colour = colours[offset % len(colours)]
-            axis.plot(t, estimates[:, index], color=colour, label=names[index])
+            plot_series(axis, t, estimates[:, index], color=colour, label=names[index])
             if true_values is not None:
                 axis.axhline(true_values[index], color=colour, linestyle=":", linewidth=1.0)
         axis.set_ylabel("estimate [SI]")
         axis.grid(alpha=0.3)
-        axis.legend(loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize="x-small")
+        axis.legend(loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize=PARAMETER_LEGEND_FONTSIZE)
     axes[-1].set_xlabel("time [s]")
     figure.suptitle(title + ("  (dotted: true values)" if true_values is not None else ""))
     return figure
@@ -108,7 +121,7 @@ def lyapunov_figure(t: np.ndarray, values: Mapping[str, np.ndarray], title: str)
     """
     figure, axes = stacked_axes(1, height=3.0)
     for label, value in values.items():
-        axes[0].plot(t, value - value[0], label=label)
+        plot_series(axes[0], t, value - value[0], label=label)
     axes[0].set_ylabel("V(t) - V(0) [J]")
     axes[0].set_xlabel("time [s]")
     axes[0].grid(alpha=0.3)
@@ -131,10 +144,13 @@ def bound_surface_figure(
         joint_labels: Names of the two grid joints.
     """
     nv = values.shape[2]
-    figure = Figure(figsize=(5.0 * nv, 4.8), layout="constrained")
+    width, height = 5.0 * nv, 4.8
+    figure = Figure(figsize=(width, height))
+    left, bottom, side = SURFACE_AXES_RECT
     grid_a, grid_b = np.meshgrid(np.degrees(axis_a), np.degrees(axis_b), indexing="ij")
     for j in range(nv):
-        axis = figure.add_subplot(1, nv, j + 1, projection="3d")
+        rect = ((left + SURFACE_PANEL_PITCH * j) / width, bottom / height, side / width, side / height)
+        axis: Any = figure.add_axes(rect, projection="3d")
         axis.plot_surface(grid_a, grid_b, values[:, :, j], cmap="viridis", linewidth=0, antialiased=True)
         axis.set_xlabel(f"{joint_labels[0]} [deg]")
         axis.set_ylabel(f"{joint_labels[1]} [deg]")
@@ -156,6 +172,6 @@ def joint_comparison_figure(t: np.ndarray, q_desired: np.ndarray, runs: Mapping[
     figure, axes = stacked_axes(q_desired.shape[1])
     for j, axis in enumerate(axes):
         for label, q in runs.items():
-            axis.plot(t, np.degrees(q[:, j]), label=label)
-        axis.plot(t, np.degrees(q_desired[:, j]), label="desired", **DESIRED_STYLE)
+            plot_series(axis, t, np.degrees(q[:, j]), label=label)
+        plot_series(axis, t, np.degrees(q_desired[:, j]), label="desired", **DESIRED_STYLE)
     return finish_panels(figure, axes, [f"q{j + 1} [deg]" for j in range(len(axes))], title)
