@@ -41,6 +41,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from puma_control.analysis.figures_png import save_png
 from puma_control.errors import InvalidInputError, unknown_name
 from puma_control.report.typed_metrics import StudyMetrics
 from puma_control.simulation.result import SimulationResult
@@ -118,7 +119,7 @@ class ScenarioRun:
         if figures:
             for stem, figure in self.figures().items():
                 path = out / f"{stem}.png"
-                figure.savefig(path, dpi=110)
+                save_png(figure, path, dpi=110)
                 written.append(path)
         return written
 

@@ -18,6 +18,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from puma_control.analysis.figures_png import save_png
 from puma_control.errors import InvalidInputError
 from puma_control.report.typed_metrics import StudyMetrics
 
@@ -106,7 +107,7 @@ def run_study(name: str, quick: bool, out_dir: str) -> StudyOutcome:
     figure_dir.mkdir(parents=True, exist_ok=True)
     for stem, figure in run.figures().items():
         path = figure_dir / f"{stem}.png"
-        figure.savefig(path, dpi=100)
+        save_png(figure, path, dpi=100)
         title = figure.get_suptitle()
         outcome.figures[stem] = (str(path), title or stem)
     finished = time.perf_counter()
