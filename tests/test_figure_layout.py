@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-from puma_control.analysis.figures import cartesian_path_figure, time_series_figure
+from puma_control.analysis.figures import PANEL_MARGINS, cartesian_path_figure, time_series_figure
 from puma_control.analysis.force_figures import stability_sweep_figure, step_comparison_figure
 from puma_control.analysis.sliding_figures import bound_surface_figure, parameter_estimate_figure
 
@@ -63,3 +63,21 @@ def test_single_panel_figures_fit_in_the_figure():
     for figure in (sweep, step):
         assert figure.get_layout_engine() is None
         assert _drawn_extent_inside(figure)
+
+
+def test_a_legend_right_of_a_full_panel_hides_nothing_and_keeps_the_panel_size():
+    gains = np.geomspace(4e3, 4e4, 9)
+    figure = stability_sweep_figure(
+        {name: (gains, np.geomspace(1e-6, 20.0, 9), gains < 2e4) for name in ("true_1ms", "planar_1ms", "true_2ms")},
+        "sweep",
+        thresholds={"true_1ms": 2.079e4, "planar_1ms": 2.079e4, "true_2ms": 7972.0},
+    )
+    canvas = FigureCanvasAgg(figure)
+    canvas.draw()
+    axis = figure.axes[0]
+    legend = axis.get_legend().get_window_extent(canvas.get_renderer())
+    panel = axis.get_window_extent(canvas.get_renderer())
+    assert legend.x0 >= panel.x1  # beside the panel, not over its data
+    panel_width = panel.width / figure.dpi  # in [inch]
+    assert panel_width == pytest.approx(8.0 - PANEL_MARGINS["left"] - PANEL_MARGINS["right"])
+    assert _drawn_extent_inside(figure)

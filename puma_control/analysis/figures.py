@@ -102,6 +102,26 @@ def legend_width(labels: Sequence[str], fontsize: str | float) -> float:
     return (widest + paddings) / 72.0
 
 
+def legend_right(figure: Figure, axis: Any, fontsize: str | float = "medium") -> None:
+    """Put ``axis``'s legend right of it (centred on its height), in a figure made wider by
+    the legend's :func:`legend_width`, so the panel keeps its size: for a panel whose data
+    leave no corner free.
+
+    Args:
+        figure: The figure, with fixed margins (:func:`fixed_margin_figure`).
+        axis: The panel whose labelled lines the legend lists.
+        fontsize: The legend's font size, in [pt] or a matplotlib size name.
+    """
+    width, height = figure.get_size_inches()
+    left = figure.subplotpars.left * width
+    panels = (figure.subplotpars.right - figure.subplotpars.left) * width
+    room = legend_width(axis.get_legend_handles_labels()[1], fontsize)
+    wider = left + panels + room
+    figure.set_size_inches(wider, height)
+    figure.subplots_adjust(left=left / wider, right=(left + panels) / wider)
+    axis.legend(loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize=fontsize)
+
+
 def finish_panels(figure: Figure, axes: Sequence[Any], ylabels: Sequence[str], title: str) -> Figure:
     """Label stacked time panels: each panel's y label and grid, the legend on the first, the
     time axis [s] on the last, and the title.

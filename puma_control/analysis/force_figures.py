@@ -15,7 +15,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 from matplotlib.figure import Figure
 
-from puma_control.analysis.figures import DESIRED_STYLE, fixed_margin_figure, time_series_figure
+from puma_control.analysis.figures import DESIRED_STYLE, fixed_margin_figure, legend_right, time_series_figure
 from puma_control.analysis.figures_decimation import plot_series
 from puma_control.model.protocol import RobotModel
 from puma_control.simulation.result import SimulationResult
@@ -139,7 +139,8 @@ def normalised_errors_figure(
 ) -> Figure:
     """Force error ``f_d - f`` along ``force_axis`` and position error ``p - p_d`` along
     ``position_axis``, each divided by its largest magnitude, on one plot (the report's
-    Fig. 36): out-of-phase curves show the two loops fighting.
+    Fig. 36): out-of-phase curves show the two loops fighting. They fill the panel, so the
+    legend sits right of it.
 
     Args:
         result: A hybrid run (telemetry ``force_desired``, ``p_error``).
@@ -157,7 +158,7 @@ def normalised_errors_figure(
         peak = float(np.nanmax(np.abs(signal))) or 1.0
         plot_series(ax, result.t, signal / peak, label=f"{label} / {peak:.3g} {'N' if 'force' in label else 'm'}")
     ax.set_ylabel("normalised error [-]")
-    ax.legend(loc="best")
+    legend_right(figure, ax)
     return figure
 
 
@@ -203,7 +204,8 @@ def stability_sweep_figure(
     ylabel: str = "late oscillation [N]",
 ) -> Figure:
     """A gain sweep: stable runs as filled dots, unstable ones as crosses, thresholds as
-    vertical lines.
+    vertical lines; the legend (two entries per sweep and one per threshold) right of the
+    panel, where it hides no point.
 
     Args:
         sweeps: Label -> ``(gains, measure, stable)``, arrays of one length (gains in the
@@ -230,7 +232,7 @@ def stability_sweep_figure(
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_ylabel(ylabel)
-    ax.legend(loc="best", fontsize=8)
+    legend_right(figure, ax, fontsize=8)
     return figure
 
 
