@@ -5,8 +5,10 @@ panels, and for the 3-D paths and surfaces."""
 import numpy as np
 import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.ticker import FuncFormatter
 
-from puma_control.analysis.figures import PANEL_MARGINS, cartesian_path_figure, time_series_figure
+from puma_control.analysis.figures import PANEL_MARGINS, cartesian_path_figure, fixed_margin_figure, time_series_figure
+from puma_control.analysis.figures_margins import fit_left_margin
 from puma_control.analysis.force_figures import stability_sweep_figure, step_comparison_figure
 from puma_control.analysis.sliding_figures import bound_surface_figure, parameter_estimate_figure
 
@@ -81,3 +83,20 @@ def test_a_legend_right_of_a_full_panel_hides_nothing_and_keeps_the_panel_size()
     panel_width = panel.width / figure.dpi  # in [inch]
     assert panel_width == pytest.approx(8.0 - PANEL_MARGINS["left"] - PANEL_MARGINS["right"])
     assert _drawn_extent_inside(figure)
+
+
+def test_the_left_margin_widens_for_wide_tick_labels_only():
+    def figure_with_labels(width_chars):
+        figure = fixed_margin_figure(8.0, 4.2)
+        axis = figure.add_subplot()
+        axis.plot([0.0, 1.0], [0.0, 1.0])
+        axis.set_ylabel("signal [unit]")
+        axis.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:.{width_chars - 2}f}"))
+        return figure
+
+    narrow, wide = figure_with_labels(6), figure_with_labels(14)  # "0.0000" and "0.000000000000"
+    assert not _drawn_extent_inside(wide)  # the fixed margin alone cuts them off
+    fit_left_margin(narrow)
+    fit_left_margin(wide)
+    assert narrow.subplotpars.left == pytest.approx(PANEL_MARGINS["left"] / 8.0)  # unchanged
+    assert _drawn_extent_inside(narrow) and _drawn_extent_inside(wide)
