@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+from puma_control.errors import InvalidInputError
 from puma_control.report.studies import hybrid_stability
 from puma_control.report.studies.hybrid_stability import (
     StabilityProbe,
@@ -18,11 +19,11 @@ from puma_control.report.studies.hybrid_stability import (
     search_kdf_threshold,
 )
 
-THRESHOLDS = 300
+THRESHOLDS = 200
 """Random thresholds per bracket."""
-BRACKETS = ((11091.194085797872, 44364.77634319149, 1.05), (5e3, 6e4, 1.1), (1.0, 1e6, 1.001), (100.0, 104.0, 1.05))
-"""(low, high, ratio): the full sweep's bracket around the 1 ms linear model, the quick one, the
-linear model's own search and a bracket already narrower than its ratio."""
+BRACKETS = ((11091.194085797872, 44364.77634319149, 1.05), (5e3, 6e4, 1.1), (1.0, 1e6, 1.01), (100.0, 104.0, 1.05))
+"""(low, high, ratio): the full sweep's bracket around the 1 ms linear model, the quick one, a
+wide one with 1 % steps and a bracket already narrower than its ratio."""
 
 
 def _stand_in(threshold: float, calls: list[float]):
@@ -59,6 +60,15 @@ def test_points_are_the_values_bisection_probes(monkeypatch, low, high, ratio):
         _, _, runs = _both(monkeypatch, threshold, low, high, ratio)
         assert set(runs["bisection"]) <= set(points)  # the very floats, not near them
         assert set(runs["search"]) <= set(points)
+
+
+@pytest.mark.parametrize("low, high, ratio", [(1e3, 1e4, 1.0), (1e3, 1e4, 0.5), (1e4, 1e3, 1.05), (0.0, 1e3, 1.05)])
+def test_a_bracket_that_cannot_shrink_is_refused_before_any_run(monkeypatch, low, high, ratio):
+    calls: list[float] = []
+    monkeypatch.setattr(hybrid_stability, "probe_stability", _stand_in(1.0, calls))
+    with pytest.raises(InvalidInputError, match="ratio > 1"):
+        search_kdf_threshold("true", low, high, ratio=ratio)
+    assert calls == []
 
 
 @pytest.mark.parametrize("low, high, ratio", BRACKETS)

@@ -89,6 +89,10 @@ def test_a_subclass_goes_through_its_own_kinematics():
     assert not np.allclose(found, joint_path(base, path, FORCE_START_CONFIGURATION))
 
 
+def test_an_empty_path_has_no_joint_positions():
+    assert joint_path(load_puma("planar"), np.zeros((0, 3)), FORCE_START_CONFIGURATION).shape == (0, 3)
+
+
 def test_bad_paths_and_frames_are_refused_before_the_work():
     model = load_puma("planar")
     path = _random_path(model, 5)

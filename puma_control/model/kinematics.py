@@ -118,6 +118,8 @@ def joint_path(model: RobotModel, positions: object, q_start: object, frame: str
     if not np.isfinite(path).all():
         raise InvalidInputError("positions contain NaN or inf; pass finite frame positions")
     kinematics = _FrameKinematics(model, frame)
+    if not len(path):
+        return out
     moves = np.flatnonzero(np.r_[True, np.any(path[1:] != path[:-1], axis=1)])  # a held point keeps its solution
     for start, end in zip(moves, [*moves[1:], path.shape[0]], strict=True):
         q = _newton(kinematics, path[start], q, TOLERANCE, MAX_ITERATIONS)

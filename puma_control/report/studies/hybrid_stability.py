@@ -4,13 +4,14 @@ bisection between a stable and an unstable probe (used by
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from puma_control.analysis.signal_measures import oscillation
-from puma_control.errors import SimulationDivergedError
+from puma_control.errors import InvalidInputError, SimulationDivergedError
 from puma_control.model.pinocchio_model import PinocchioModel
 from puma_control.report.studies.force_control import DT, PUSH_DIRECTION, ForceStudySetup, force_study_setup
 from puma_control.report.studies.hybrid_force import run_hybrid_force
@@ -147,11 +148,20 @@ def bisection_points(low: float, high: float, ratio: float) -> list[float]:
         low: Lower end of the bracket, in [N s/m].
         high: Upper end, in [N s/m].
         ratio: Bisection stops when ``high / low`` is at most this.
+
+    Raises:
+        InvalidInputError: Not ``0 < low < high`` and ``ratio > 1`` (finite).
     """
+    if not (0.0 < low < high < math.inf and 1.0 < ratio < math.inf):
+        raise InvalidInputError(f"need 0 < low < high and ratio > 1, got low={low}, high={high}, ratio={ratio}")
+    return _points(low, high, ratio)
+
+
+def _points(low: float, high: float, ratio: float) -> list[float]:
     if high / low <= ratio:
         return [low, high]
     middle = float(np.sqrt(low * high))
-    return bisection_points(low, middle, ratio) + bisection_points(middle, high, ratio)[1:]
+    return _points(low, middle, ratio) + _points(middle, high, ratio)[1:]
 
 
 def search_kdf_threshold(
