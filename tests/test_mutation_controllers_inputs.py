@@ -325,7 +325,7 @@ def test_the_lyapunov_function_written_out(planar):
     own = controller.lyapunov(result, plant)
     assert np.abs(own - np.array(expected)).max() > 1e-6  # the given parameters were used
     short = SimpleNamespace(q=q[:3], telemetry=result.telemetry)
-    with pytest.raises(ValueError, match="zip"):
+    with pytest.raises(InvalidInputError, match="one row per state"):
         controller.lyapunov(short, plant, truth)
 
 

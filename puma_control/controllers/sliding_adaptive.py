@@ -60,6 +60,7 @@ from puma_control.errors import InvalidInputError
 from puma_control.model.base_parameters import BaseParameters
 from puma_control.model.base_parameters import base_parameters as find_base_parameters
 from puma_control.model.protocol import RobotModel
+from puma_control.model.run_kinematics import mass_matrices
 from puma_control.trajectories import Trajectory
 from puma_control.validation import as_vector
 
@@ -149,7 +150,6 @@ class SlidingAdaptive(JointSpaceController):
         self._gradient = np.empty(size)
 
     # ------------------------------------------------------------------------------ state
-
     @property
     def parameter_count(self) -> int:
         """Number of adapted parameters (standard or base)."""
@@ -183,7 +183,6 @@ class SlidingAdaptive(JointSpaceController):
         return values.copy() if self.base is None else self.base.from_standard(values)
 
     # ------------------------------------------------------------------------------ control
-
     def reset(self, t0: float, measurement: Measurement) -> None:
         """Restart at ``t0`` from the initial estimate.
 
@@ -278,7 +277,6 @@ class SlidingAdaptive(JointSpaceController):
         )
 
     # ------------------------------------------------------------------------------ analysis
-
     def lyapunov(
         self, result: SimulationResult, plant: RobotModel, true_parameters: np.ndarray | None = None
     ) -> np.ndarray:
@@ -293,7 +291,8 @@ class SlidingAdaptive(JointSpaceController):
             V at every row of ``result``, in [J], shape (N,).
         """
         truth = self.true_estimate_of(plant.parameters() if true_parameters is None else true_parameters)
-        s = result.telemetry["s"]
-        error = result.telemetry["parameter_estimate"] - truth
-        kinetic = np.array([si @ plant.mass_matrix(qi) @ si for qi, si in zip(result.q, s, strict=True)])
+        s, error = result.telemetry["s"], result.telemetry["parameter_estimate"] - truth
+        if len(s) != len(result.q) or len(error) != len(result.q):
+            raise InvalidInputError("the run's telemetry has not one row per state; pass the run's own result")
+        kinetic = ((s[:, None, :] @ mass_matrices(plant, result.q)) @ s[:, :, None])[:, 0, 0]  # s_k^T H(q_k) s_k
         return 0.5 * kinetic + 0.5 * np.einsum("ij,jk,ik->i", error, self.adaptation_gain_inverse, error)
