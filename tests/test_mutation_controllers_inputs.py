@@ -325,8 +325,10 @@ def test_the_lyapunov_function_written_out(planar):
     own = controller.lyapunov(result, plant)
     assert np.abs(own - np.array(expected)).max() > 1e-6  # the given parameters were used
     short = SimpleNamespace(q=q[:3], telemetry=result.telemetry)
-    with pytest.raises(InvalidInputError, match="one row per state"):
-        controller.lyapunov(short, plant, truth)
+    short_estimate = SimpleNamespace(q=q, telemetry={"s": s, "parameter_estimate": estimate[:3]})
+    for record in (short, short_estimate):
+        with pytest.raises(InvalidInputError, match="^the run's telemetry has not one row per state"):
+            controller.lyapunov(record, plant, truth)
 
 
 def test_a_bound_of_python_numbers_is_read_as_float64(planar):
