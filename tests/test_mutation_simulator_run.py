@@ -213,3 +213,57 @@ def test_a_compiled_twin_gets_the_run_with_row_0_and_the_python_loop_does_not_ru
     with pytest.raises(SimulationFailedError) as info:
         simulator.run(0.01, q0=Q0)
     assert info.value.time == 0.123
+
+
+@pytest.mark.parametrize("command", [[1, 2, -3], np.array([1, 2, -3]), np.array([1.0, 2.0, -3.0], dtype=np.float32)])
+def test_the_control_instant_hands_the_plant_a_float64_torque(puma, command):
+    """The compiled plant step takes float64 torques: a command of ints or float32 is
+    converted at the control instant, whatever the controller returns."""
+    from puma_control.controllers.base import Measurement
+    from puma_control.simulation.control_step import control_torques
+    from puma_control.simulation.recorder import Recorder
+
+    simulator = Simulator(puma, Returns(lambda k: command), dt=DT, native=False)
+    recorder = Recorder(3, 3, 3, 1, 0.0, DT)
+    tau = control_torques(simulator, 0, 0.0, Measurement(0.0, Q0.copy(), np.zeros(3)), recorder)
+    assert type(tau) is np.ndarray and tau.dtype == np.float64
+    np.testing.assert_array_equal(tau, [1.0, 2.0, -3.0])
+
+
+def test_the_run_keeps_one_control_step_per_simulator(puma):
+    """control_torques makes the run's ControlStep at its first call and the recorder keeps
+    it; a call for another simulator makes a new one."""
+    from puma_control.controllers.base import Measurement
+    from puma_control.simulation.control_step import control_torques
+    from puma_control.simulation.recorder import Recorder
+
+    simulator = Simulator(puma, Returns(lambda k: np.zeros(3)), dt=DT, native=False)
+    recorder = Recorder(3, 3, 3, 1, 0.0, DT)
+    measurement = Measurement(0.0, Q0.copy(), np.zeros(3))
+    control_torques(simulator, 0, 0.0, measurement, recorder)
+    first = recorder.control_step
+    control_torques(simulator, 1, DT, measurement, recorder)
+    assert recorder.control_step is first and first.simulator is simulator
+    other = Simulator(puma, Returns(lambda k: np.zeros(3)), dt=DT, native=False)
+    control_torques(other, 0, 0.0, measurement, recorder)
+    assert recorder.control_step is not first and recorder.control_step.simulator is other
+
+
+def test_the_stacked_derivative_without_environment_is_v_and_the_forward_dynamics(puma):
+    """``_derivative`` of a simulator without environment: [v, a(q, v, tau held)]."""
+    simulator = Simulator(puma, Returns(lambda k: np.zeros(3)), dt=DT, native=False)
+    simulator._tau = np.array([3.0, -20.0, 5.0])
+    v = np.array([0.4, -0.3, 0.6])
+    rate = simulator._derivative(0.0, np.concatenate((Q0, v)))
+    np.testing.assert_array_equal(rate, np.concatenate((v, puma.forward_dynamics(Q0, v, simulator._tau))))
+
+
+def test_a_generator_without_noise_gives_the_exact_state():
+    from puma_control.simulation.run_record import sensed_measurement
+
+    q, v, force = np.array([0.1, 0.2]), np.array([-1.0, 2.0]), np.array([1.0, 2.0, 3.0])
+    measurement = sensed_measurement(0.5, q, v, force, None, np.random.default_rng(3))
+    assert measurement.t == 0.5
+    for got, exact in zip(measurement[1:], (q, v, force), strict=True):
+        np.testing.assert_array_equal(got, exact)
+        assert got is not exact
