@@ -96,9 +96,21 @@ def test_progress_is_reported_every_hundredth_of_the_steps_and_at_the_end(puma):
     run(puma, Returns(lambda k: np.zeros(3)), duration=0.251, progress=lambda done, total: calls.append((done, total)))
     assert [done for done, _ in calls] == pytest.approx(list(np.arange(0, 251, 2) * DT) + [0.251], abs=1e-15)
     assert {total for _, total in calls} == {0.251}
+    even = []  # 200 steps: every second one, the last among them
+    run(puma, Returns(lambda k: np.zeros(3)), duration=0.2, progress=lambda done, total: even.append(done))
+    assert even == pytest.approx(list(np.arange(0, 201, 2) * DT), abs=1e-15)
     short = []
     run(puma, Returns(lambda k: np.zeros(3)), duration=0.05, progress=lambda done, total: short.append(done))
     assert short == pytest.approx(list(np.arange(51) * DT), abs=1e-15)  # 50 steps: every one
+
+
+def test_without_a_progress_argument_the_run_reports_to_the_context(puma):
+    from puma_control.simulation.progress import reporting_progress
+
+    calls = []
+    with reporting_progress(lambda done, total: calls.append((done, total))):
+        run(puma, Returns(lambda k: np.zeros(3)), duration=0.01)
+    assert calls == [(pytest.approx(k * DT, abs=1e-15), 0.01) for k in range(11)]
 
 
 def test_prepare_gets_the_control_instants_the_loop_uses(puma):
@@ -118,17 +130,19 @@ def test_prepare_gets_the_control_instants_the_loop_uses(puma):
 
 
 def test_a_joint_faster_than_the_limit_stops_the_run_after_the_step_that_made_it(puma):
-    """The passive arm falls; the first row whose speed passes 0.5 rad/s ends the run."""
-    free = run(puma, Returns(lambda k: np.zeros(3)), duration=0.3)
-    first = int(np.argmax(np.abs(free.v).max(axis=1) > 0.5))
+    """The passive arm falls; the first row whose speed passes 1.5 rad/s ends the run (above
+    1 rad/s, so that the quick check on |v|^2 must use the square of the limit)."""
+    free = run(puma, Returns(lambda k: np.zeros(3)), duration=0.5)
+    first = int(np.argmax(np.abs(free.v).max(axis=1) > 1.5))
+    assert 0 < first < 500 and np.abs(free.v[first]).max() < 1.6
     with pytest.raises(SimulationDivergedError) as info:
-        run(puma, Returns(lambda k: np.zeros(3)), duration=0.3, max_joint_speed=0.5)
+        run(puma, Returns(lambda k: np.zeros(3)), duration=0.5, max_joint_speed=1.5)
     error = info.value
     assert error.time == pytest.approx(first * DT, abs=1e-12)
     assert len(error.result) == first and not error.result.completed
     np.testing.assert_array_equal(error.result.q, free.q[:first])
     assert str(error).startswith(f"simulation diverged at t = {first * DT:.6g} s: q = ")
-    assert "joint speed above 0.5 rad/s); lower the gains or the step" in str(error)
+    assert "joint speed above 1.5 rad/s); lower the gains or the step" in str(error)
     assert error.result.metadata["status"] == "diverged"
 
 
@@ -267,3 +281,22 @@ def test_a_generator_without_noise_gives_the_exact_state():
     for got, exact in zip(measurement[1:], (q, v, force), strict=True):
         np.testing.assert_array_equal(got, exact)
         assert got is not exact
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "semi_implicit_euler"])
+def test_the_free_loop_is_bit_for_bit_the_joint_stepper_on_the_plants_dynamics(puma, integrator):
+    """No environment, friction or stops: q and v themselves are stepped (no chart from q0),
+    so the rows are exactly those of the joint stepper, not merely close to them."""
+    from puma_control.simulation.integrators import JOINT_STEPPERS
+
+    def torque(k):
+        return np.array([2.0, 30.0 + k, -4.0])
+
+    result = run(puma, Returns(torque), duration=0.03, integrator=integrator)
+    step = JOINT_STEPPERS[integrator](3, DT)
+    q, v = Q0.copy(), np.zeros(3)
+    for k in range(30):
+        np.testing.assert_array_equal(result.q[k], q)
+        np.testing.assert_array_equal(result.v[k], v)
+        q, v = step(puma.forward_dynamics, q, v, torque(k))
+    np.testing.assert_array_equal(result.q[30], q)
