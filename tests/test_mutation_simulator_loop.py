@@ -95,7 +95,7 @@ class Probe:
         return np.concatenate((force, torque)), rate
 
     def log(self, t, ee, state):
-        return {"state": state.copy(), "x": float(ee.position[0])}
+        return {"state": state.copy(), "time": t}
 
 
 class Push:
@@ -247,6 +247,7 @@ def assert_same_run(result, controller, expected):
         np.testing.assert_allclose(result.external_wrench, expected["wrench"], **close)
         np.testing.assert_allclose(result.contact_force, expected["force"], **close)
         np.testing.assert_allclose(result.environment["probe.state"], expected["log"], **close)
+        np.testing.assert_array_equal(result.environment["probe.time"], result.t)
     else:  # no environment: the end-effector rows from the recorded states, nothing pushes
         model = controller.model
         positions = [model.frame_position(q) for q in result.q]

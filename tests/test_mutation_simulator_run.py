@@ -167,6 +167,52 @@ def test_a_non_finite_state_stops_the_run(puma):
     assert len(info.value.result) == 5
 
 
+@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")
+def test_a_non_finite_state_without_environment_stops_the_run(puma):
+    """Torques of 1e308 make q and v NaN in the first step (NaN is not above any speed)."""
+    with pytest.raises(SimulationDivergedError, match=r"^simulation diverged at t = 0.001 s: q = \[nan") as info:
+        run(puma, Returns(lambda k: np.array([1e308, -1e308, 1e308])), max_joint_speed=1e150)
+    assert len(info.value.result) == 1
+
+
+def test_a_non_finite_environment_state_stops_the_run(puma):
+    """An element whose own state rate is NaN after 4.5 ms while it pushes with nothing (the
+    step from 4 ms evaluates it at 5 ms)."""
+    from puma_control.environment.base import Environment
+
+    class Drifting:
+        name, contact, state_size = "drifting", False, 1
+
+        def initial_state(self):
+            return np.zeros(1)
+
+        def evaluate(self, t, ee, state):
+            return np.zeros(6), np.array([np.nan if t > 0.0045 else 1.0])
+
+        def log(self, t, ee, state):
+            return {}
+
+    with pytest.raises(SimulationDivergedError, match=r"^simulation diverged at t = 0.005 s") as info:
+        run(puma, Returns(lambda k: np.zeros(3)), environment=Environment([Drifting()]))
+    assert len(info.value.result) == 5
+
+
+def test_a_speed_equal_to_the_limit_is_not_above_it(puma):
+    """The limit set to the largest speed of row 1 exactly: the run goes on past row 1."""
+    free = run(puma, Returns(lambda k: np.array([0.0, 5.0, 0.0])), duration=0.05)
+    limit = float(np.abs(free.v[1]).max())
+    assert free.v[1] @ free.v[1] > limit**2  # the quick check passes on to the exact one
+    with pytest.raises(SimulationDivergedError) as info:
+        run(puma, Returns(lambda k: np.array([0.0, 5.0, 0.0])), duration=0.05, max_joint_speed=limit)
+    assert info.value.time > 1.5 * DT
+
+
+def test_a_speed_limit_of_1e300_is_a_limit_like_any_other(puma):
+    """Its square overflows a float: the run still goes (its quick check is then inf)."""
+    result = run(puma, Returns(lambda k: np.zeros(3)), max_joint_speed=1e300)
+    np.testing.assert_array_equal(result.q, run(puma, Returns(lambda k: np.zeros(3))).q)
+
+
 def test_error_mode_stops_at_the_first_row_outside_the_limits(puma):
     q0 = np.array([0.0, 0.3, -0.5])
     free = Simulator(puma, Returns(lambda k: np.zeros(3)), dt=DT, native=False, joint_limits=None).run(0.4, q0=q0)
@@ -177,7 +223,7 @@ def test_error_mode_stops_at_the_first_row_outside_the_limits(puma):
         Simulator(puma, Returns(lambda k: np.zeros(3)), dt=DT, native=False, joint_limits="error").run(0.4, q0=q0)
     error = info.value
     assert error.time == pytest.approx(first * DT, abs=1e-12)
-    assert str(error).startswith("a joint left its position limits at t = ")
+    assert str(error).startswith(f"a joint left its position limits at t = {first * DT:.6g} s: joint2 = ")
     assert error.result.metadata["status"] == "left joint limits" and len(error.result) == first
     warned = Simulator(puma, Returns(lambda k: np.zeros(3)), dt=DT, native=False, joint_limits="warn").run(0.4, q0=q0)
     np.testing.assert_array_equal(warned.q, free.q)
@@ -207,6 +253,7 @@ def test_a_compiled_twin_gets_the_run_with_row_0_and_the_python_loop_does_not_ru
 
     def fake_loop(simulator, native, recorder, steps, t0, progress, clock):
         handed.update(q=recorder.q[0].copy(), v=recorder.v[0].copy(), native=native, steps=steps, t0=t0)
+        handed["progress"] = progress
         recorder.q[1:], recorder.v[1:], recorder.tau[:] = 1.0, 2.0, 3.0
         recorder.rows = steps + 1
         if native == "broken":
@@ -218,8 +265,10 @@ def test_a_compiled_twin_gets_the_run_with_row_0_and_the_python_loop_does_not_ru
     monkeypatch.setattr(simulator_module, "run_native_loop", fake_loop)
     simulator._native = "twin"
     v0 = np.array([0.5, -0.5, 0.25])
-    result = simulator.run(0.01, q0=Q0, v0=v0, t0=0.2)
+    report = []
+    result = simulator.run(0.01, q0=Q0, v0=v0, t0=0.2, progress=report.append)
     assert handed["native"] == "twin" and handed["steps"] == 10 and handed["t0"] == 0.2
+    assert handed["progress"] == report.append
     np.testing.assert_array_equal(handed["q"], Q0)
     np.testing.assert_array_equal(handed["v"], v0)
     assert len(result) == 11 and (result.q[1:] == 1.0).all() and controller.calls == 0

@@ -221,7 +221,7 @@ class Simulator:
         start = np.zeros(n) if self._chart_origin is not None else q0
         y = np.concatenate((start, v0, self.environment.initial_state()))
         coordinates, v = y[:n], y[n : 2 * n]
-        speed_squared = self.max_joint_speed**2
+        speed_squared = self.max_joint_speed * self.max_joint_speed  # inf above 1e154, where ** 2 raises
         no_contact = np.zeros(3)
         started = time.perf_counter()
         progress = progress if progress is not None else current_progress()
