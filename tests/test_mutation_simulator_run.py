@@ -224,7 +224,11 @@ def test_error_mode_stops_at_the_first_row_outside_the_limits(puma):
     error = info.value
     assert error.time == pytest.approx(first * DT, abs=1e-12)
     assert str(error).startswith(f"a joint left its position limits at t = {first * DT:.6g} s: joint2 = ")
+    assert str(error).endswith(
+        "; choose joint_limits='warn' or 'spring' to go on, or keep the motion inside the limits"
+    )
     assert error.result.metadata["status"] == "left joint limits" and len(error.result) == first
+    assert error.result.metadata["failed_at"] == error.time
     warned = Simulator(puma, Returns(lambda k: np.zeros(3)), dt=DT, native=False, joint_limits="warn").run(0.4, q0=q0)
     np.testing.assert_array_equal(warned.q, free.q)
     assert warned.metadata["joint_limits"] != free.metadata["joint_limits"]
@@ -244,6 +248,9 @@ def test_an_exception_in_the_controller_stops_the_run_with_the_rows_before(puma,
     assert error.__cause__ is raised
     assert error.time == pytest.approx(6 * DT, abs=1e-15)
     assert f"t = {6 * DT:.6g} s" in str(error) and len(error.result) == 6
+    assert error.result.metadata["failed_at"] == error.time
+    if isinstance(raised, ValueError):
+        assert f"the run stopped at t = {6 * DT:.6g} s: ValueError: bad value; " in str(error)
 
 
 def test_a_compiled_twin_gets_the_run_with_row_0_and_the_python_loop_does_not_run(puma, monkeypatch):
@@ -259,6 +266,9 @@ def test_a_compiled_twin_gets_the_run_with_row_0_and_the_python_loop_does_not_ru
         if native == "broken":
             clock[0] = 0.123
             raise RuntimeError("compiled step failed")
+        if native == "interrupted":
+            clock[0] = 0.125
+            raise KeyboardInterrupt
 
     controller = Returns(lambda k: pytest.fail("the Python loop ran"))
     simulator = Simulator(puma, controller, dt=DT, native=False)
@@ -276,6 +286,10 @@ def test_a_compiled_twin_gets_the_run_with_row_0_and_the_python_loop_does_not_ru
     with pytest.raises(SimulationFailedError) as info:
         simulator.run(0.01, q0=Q0)
     assert info.value.time == 0.123
+    simulator._native = "interrupted"
+    with pytest.raises(SimulationInterruptedError) as stopped:
+        simulator.run(0.01, q0=Q0)
+    assert stopped.value.time == 0.125
 
 
 @pytest.mark.parametrize("command", [[1, 2, -3], np.array([1, 2, -3]), np.array([1.0, 2.0, -3.0], dtype=np.float32)])
