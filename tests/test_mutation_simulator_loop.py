@@ -95,7 +95,7 @@ class Probe:
         return np.concatenate((force, torque)), rate
 
     def log(self, t, ee, state):
-        return {"state": state.copy(), "time": t}
+        return {"state": state.copy(), "time": t, "position": ee.position.copy(), "velocity": ee.velocity.copy()}
 
 
 class Push:
@@ -248,6 +248,9 @@ def assert_same_run(result, controller, expected):
         np.testing.assert_allclose(result.contact_force, expected["force"], **close)
         np.testing.assert_allclose(result.environment["probe.state"], expected["log"], **close)
         np.testing.assert_array_equal(result.environment["probe.time"], result.t)
+        # the end-effector rows are the states the elements saw, not computed again after the run
+        np.testing.assert_array_equal(result.ee_position, result.environment["probe.position"])
+        np.testing.assert_array_equal(result.ee_velocity, result.environment["probe.velocity"])
     else:  # no environment: the end-effector rows from the recorded states, nothing pushes
         model = controller.model
         positions = [model.frame_position(q) for q in result.q]

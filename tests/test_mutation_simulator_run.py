@@ -85,6 +85,17 @@ def test_a_huge_finite_torque_is_clipped_not_taken_for_a_divergence(puma):
     np.testing.assert_array_equal(result.tau_command, np.tile([1e200, -1e200, 1.0], (len(result), 1)))
 
 
+def test_a_completed_run_records_its_wall_time(puma):
+    """Not a timing test: the recorded wall time lies between 0 and the time around the call."""
+    import time
+
+    started = time.perf_counter()
+    result = run(puma, Returns(lambda k: np.zeros(3)))
+    elapsed = time.perf_counter() - started
+    assert result.metadata["status"] == "completed" and result.metadata["failed_at"] is None
+    assert 0.0 < result.metadata["wall_time"] <= elapsed
+
+
 def test_without_a_limit_the_command_is_the_applied_torque(puma):
     result = run(puma, Returns(lambda k: np.array([1.0, 2.0, 3.0 + k])), control_period=2 * DT)
     np.testing.assert_array_equal(result.tau_command, result.tau)
