@@ -140,20 +140,22 @@ def test_prepare_gets_the_control_instants_the_loop_uses(puma):
     np.testing.assert_array_equal(seen[0], seen[1:])
 
 
-def test_a_joint_faster_than_the_limit_stops_the_run_after_the_step_that_made_it(puma):
-    """The passive arm falls; the first row whose speed passes 1.5 rad/s ends the run (above
-    1 rad/s, so that the quick check on |v|^2 must use the square of the limit)."""
+@pytest.mark.parametrize("limit", [0.5, 1.5])
+def test_a_joint_faster_than_the_limit_stops_the_run_after_the_step_that_made_it(puma, limit):
+    """The passive arm falls; the first row whose speed passes the limit ends the run (one
+    limit below 1 rad/s and one above, so that the quick check on |v|^2 must use the square
+    of the limit)."""
     free = run(puma, Returns(lambda k: np.zeros(3)), duration=0.5)
-    first = int(np.argmax(np.abs(free.v).max(axis=1) > 1.5))
-    assert 0 < first < 500 and np.abs(free.v[first]).max() < 1.6
+    first = int(np.argmax(np.abs(free.v).max(axis=1) > limit))
+    assert 0 < first < 500 and np.abs(free.v[first]).max() < 1.05 * limit
     with pytest.raises(SimulationDivergedError) as info:
-        run(puma, Returns(lambda k: np.zeros(3)), duration=0.5, max_joint_speed=1.5)
+        run(puma, Returns(lambda k: np.zeros(3)), duration=0.5, max_joint_speed=limit)
     error = info.value
     assert error.time == pytest.approx(first * DT, abs=1e-12)
     assert len(error.result) == first and not error.result.completed
     np.testing.assert_array_equal(error.result.q, free.q[:first])
     assert str(error).startswith(f"simulation diverged at t = {first * DT:.6g} s: q = ")
-    assert "joint speed above 1.5 rad/s); lower the gains or the step" in str(error)
+    assert f"joint speed above {limit:g} rad/s); lower the gains or the step" in str(error)
     assert error.result.metadata["status"] == "diverged"
 
 
