@@ -16,7 +16,7 @@ from matplotlib.font_manager import FontProperties
 from matplotlib.textpath import text_to_path
 
 from puma_control.analysis.figures_decimation import plot_series
-from puma_control.analysis.figures_margins import fit_left_margin
+from puma_control.analysis.figures_margins import finish_layout
 from puma_control.simulation.result import SimulationResult
 
 DESIRED_STYLE: dict[str, Any] = {"color": "tab:green", "linestyle": "--", "linewidth": 1.6}
@@ -113,7 +113,7 @@ def legend_right(figure: Figure, axis: Any, fontsize: str | float = "medium") ->
         axis: The panel whose labelled lines the legend lists.
         fontsize: The legend's font size, in [pt] or a matplotlib size name.
     """
-    fit_left_margin(figure)
+    finish_layout(figure)
     width, height = figure.get_size_inches()
     left = figure.subplotpars.left * width
     panels = (figure.subplotpars.right - figure.subplotpars.left) * width
@@ -143,7 +143,7 @@ def finish_panels(figure: Figure, axes: Sequence[Any], ylabels: Sequence[str], t
     axes[0].legend(loc="best")
     axes[-1].set_xlabel("time [s]")
     figure.suptitle(title)
-    fit_left_margin(figure)
+    finish_layout(figure)
     return figure
 
 
@@ -231,5 +231,5 @@ def time_series_figure(
             axis.legend(loc="best")
     axes[-1].set_xlabel("time [s]")
     figure.suptitle(title)
-    fit_left_margin(figure)
+    finish_layout(figure)
     return figure

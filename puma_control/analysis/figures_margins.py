@@ -16,6 +16,8 @@ import matplotlib as mpl
 from matplotlib.font_manager import FontProperties, findfont, get_font
 from matplotlib.ft2font import LoadFlags
 
+from puma_control.analysis.figures_ticks import in_view_ticks
+
 LABEL_SPACING_PT = 3.5 + 3.5 + 4.0
 """Tick length, tick-label pad and y-label pad (matplotlib's defaults), in [pt]."""
 
@@ -76,3 +78,15 @@ def fit_left_margin(figure: Any) -> None:
     needed = (widest + LABEL_SPACING_PT + 1.2 * label_size + EDGE_SLACK_PT) / 72.0  # in [inch]
     if needed > figure.subplotpars.left * width:
         figure.subplots_adjust(left=needed / width)
+
+
+def finish_layout(figure: Any) -> None:
+    """Once the panels hold their data: make only the ticks they draw
+    (:func:`~puma_control.analysis.figures_ticks.in_view_ticks`) and widen the left margin
+    for wide tick labels (:func:`fit_left_margin`).
+
+    Args:
+        figure: A figure with fixed margins.
+    """
+    in_view_ticks(figure)
+    fit_left_margin(figure)

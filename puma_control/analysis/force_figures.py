@@ -17,7 +17,7 @@ from matplotlib.figure import Figure
 
 from puma_control.analysis.figures import DESIRED_STYLE, fixed_margin_figure, legend_right, time_series_figure
 from puma_control.analysis.figures_decimation import plot_series
-from puma_control.analysis.figures_margins import fit_left_margin
+from puma_control.analysis.figures_margins import finish_layout
 from puma_control.model.protocol import RobotModel
 from puma_control.simulation.result import SimulationResult
 
@@ -60,7 +60,7 @@ def arm_poses_figure(
     axis.grid(alpha=0.3)
     axis.legend(loc="lower left")
     figure.suptitle(title)
-    fit_left_margin(figure)
+    finish_layout(figure)
     return figure
 
 
@@ -112,7 +112,7 @@ def step_comparison_figure(
     axis.grid(alpha=0.3)
     axis.legend(loc="best")
     figure.suptitle(title)
-    fit_left_margin(figure)
+    finish_layout(figure)
     return figure
 
 
@@ -134,7 +134,7 @@ def force_tracking_figure(results: Mapping[str, SimulationResult], title: str, *
         plot_series(ax, first.t, first.telemetry["force_desired"][:, column], label="desired", **DESIRED_STYLE)
     ax.set_ylabel(f"contact force {axis} [N]")
     ax.legend(loc="best")
-    fit_left_margin(figure)
+    finish_layout(figure)
     return figure
 
 

@@ -15,7 +15,7 @@ from matplotlib.figure import Figure
 
 from puma_control.analysis.figures import DESIRED_STYLE, finish_panels, legend_width, stacked_axes
 from puma_control.analysis.figures_decimation import plot_series
-from puma_control.analysis.figures_margins import fit_left_margin
+from puma_control.analysis.figures_margins import finish_layout
 
 PARAMETER_NAMES = ("m", "m cx", "m cy", "m cz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
 """Pinocchio's order of the 10 inertial parameters of a body."""
@@ -108,7 +108,7 @@ def parameter_estimate_figure(
         axis.legend(loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize=PARAMETER_LEGEND_FONTSIZE)
     axes[-1].set_xlabel("time [s]")
     figure.suptitle(title + ("  (dotted: true values)" if true_values is not None else ""))
-    fit_left_margin(figure)
+    finish_layout(figure)
     return figure
 
 
@@ -129,7 +129,7 @@ def lyapunov_figure(t: np.ndarray, values: Mapping[str, np.ndarray], title: str)
     axes[0].grid(alpha=0.3)
     axes[0].legend(loc="best")
     figure.suptitle(title)
-    fit_left_margin(figure)
+    finish_layout(figure)
     return figure
 
 
