@@ -27,12 +27,12 @@ Needs ``pip install mutmut`` (3.x). Not part of CI; how long it takes, measured 
 under ``nice -n 19`` on the 2-core development machine:
 
 - an idle machine: about 70 mutants a minute (the metrics group of 204 mutants: 3 min);
-- a machine loaded by other work (load average 7-10): 15-30 mutants a minute;
-- the groups' sizes: claims 1021 mutants, metrics 1343, environment 442, controllers 774,
-  simulator 751; claims and metrics together take about 35 min idle and 1.5-2.5 h loaded;
-  the controllers and simulator groups run simulations per mutant: at load 10-12 the
-  controllers group ran 5-8 mutants a minute, and mutmut's first pass over the simulator's
-  tests (it traces every call of the mutated loop) takes about 10 min before any mutant.
+- a machine loaded by other work (load average 5-8): whole groups of the sizes below took
+  metrics 1345 mutants 603 s, controllers 807 mutants 420 s, simulator 775 mutants 2983 s
+  (mutmut's first pass over the simulator's tests about 1 min), claims 1021 mutants about
+  50 min (load 7-10), environment (442 mutants then) 218 s with 2 jobs idle; ``--rerun-survivors`` of a kept
+  summary runs only its survivors and the changed functions' mutants (seconds to minutes).
+  The latest numbers are in ``scripts/mutation_results.md``.
 """
 
 from __future__ import annotations
