@@ -11,26 +11,16 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from joint_references import reference
 
 from puma_control.controllers import ComputedTorque
 from puma_control.controllers.base import Measurement
 from puma_control.robots import load_puma
-from puma_control.trajectories import Sinusoid
 
 SEED = 1515
 # H u + C v + g by one RNEA pass against M(q) u + h(q, v) from two: a few hundred flops on
 # O(1-100) N m terms, relative 1e-12 of the largest torque.
 TORQUE_RTOL = 1e-12
-
-
-def reference(n: int) -> Sinusoid:
-    """A joint reference whose position, velocity and acceleration are all non-zero."""
-    return Sinusoid(
-        offset=np.linspace(0.1, 0.4, n),
-        amplitude=np.linspace(0.3, 0.6, n),
-        frequency=np.linspace(0.3, 0.7, n),
-        phase=np.linspace(0.2, 1.2, n),
-    )
 
 
 def close(actual: np.ndarray, expected: np.ndarray) -> None:

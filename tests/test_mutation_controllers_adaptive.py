@@ -14,12 +14,12 @@ import warnings
 
 import numpy as np
 import pytest
+from joint_references import reference
 
 from puma_control.controllers.base import Measurement
 from puma_control.controllers.sliding_adaptive import SlidingAdaptive, slotine_li_regressor
 from puma_control.errors import PhysicalConsistencyWarning
 from puma_control.robots import load_puma
-from puma_control.trajectories import Sinusoid
 
 SEED = 2315
 # Y_SL by differences of O(10-100) N m terms: round-off about 1e-13 N m per entry; the torque
@@ -31,16 +31,6 @@ ESTIMATE_RTOL = 1e-9
 # Coupled (symmetric positive-definite, not diagonal) gains for the matrix paths.
 K_MATRIX = np.array([[12.0, 2.0, 0.5], [2.0, 9.0, 1.0], [0.5, 1.0, 7.0]])
 LAM_MATRIX = np.array([[8.0, 1.0, 0.0], [1.0, 6.0, 0.5], [0.0, 0.5, 5.0]])
-
-
-def reference(n: int) -> Sinusoid:
-    """A joint reference whose position, velocity and acceleration are all non-zero."""
-    return Sinusoid(
-        offset=np.linspace(0.1, 0.4, n),
-        amplitude=np.linspace(0.3, 0.6, n),
-        frequency=np.linspace(0.3, 0.7, n),
-        phase=np.linspace(0.2, 1.2, n),
-    )
 
 
 def coupled_gain(size: int, rng: np.random.Generator) -> np.ndarray:

@@ -10,6 +10,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from joint_references import reference
 
 from puma_control.controllers import ComputedTorque, SlidingRobust
 from puma_control.controllers.base import ExactMeasurement, Measurement
@@ -26,15 +27,6 @@ from puma_control.trajectories import Constant, Sinusoid
 
 SEED = 2317
 TORQUE_RTOL = 1e-12  # relative to the largest torque: the same law by two orders of the same terms
-
-
-def reference(n: int) -> Sinusoid:
-    return Sinusoid(
-        offset=np.linspace(0.1, 0.4, n),
-        amplitude=np.linspace(0.3, 0.6, n),
-        frequency=np.linspace(0.3, 0.7, n),
-        phase=np.linspace(0.2, 1.2, n),
-    )
 
 
 class CountingSinusoid(Sinusoid):
